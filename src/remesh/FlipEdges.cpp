@@ -1,0 +1,86 @@
+// FLIPEDGES (Fig. 5 of the paper).
+//
+// An edge ab (faces abc and bad) needs a flip when
+//   (a) abc or bad is inverted, or
+//   (b) neither is inverted and the smallest 6D angle of cdb and dca is larger than
+//       that of abc and bad;
+// and it is flippable when
+//   (c) cd is not already an edge, and
+//   (d) neither cdb nor dca is inverted.
+// Edges that need a flip but are not flippable wait on S1 and are tried again as
+// long as the previous sweep flipped something. Termination is not proven in the
+// paper, so a flip budget bounds every call; hitting it is counted.
+#include "remesh/PatchRemesher.hpp"
+
+namespace remesh6d {
+
+namespace {
+// A flip for quality must gain more than rounding noise, or two equal
+// configurations could flip back and forth.
+constexpr double kAngleGain = 1e-12;
+}  // namespace
+
+void PatchRemesher::flipEdges() {
+  const std::size_t budget =
+      static_cast<std::size_t>(options_.flipBudgetPerEdge) * stack_.size() + 64;
+  std::size_t flips = 0;
+  while (!stack_.empty()) {
+    std::size_t count = 0;
+    while (!stack_.empty()) {
+      const auto [a, b] = stack_.back();
+      stack_.pop_back();
+      if (!mesh_.vertexAlive(a) || !mesh_.vertexAlive(b)) continue;
+      Index h = mesh_.findHalfedge(a, b);
+      if (h == TriMesh::kInvalid) h = mesh_.findHalfedge(b, a);
+      if (h == TriMesh::kInvalid || mesh_.isLockedEdge(h)) continue;
+      const Index x = mesh_.from(h), y = mesh_.to(h);  // x y as ab, in h's direction
+      const Index c = mesh_.from(TriMesh::prev(h));
+      const Index d = mesh_.from(TriMesh::prev(mesh_.opposite(h)));
+
+      const bool conditionA = isInverted(x, y, c) || isInverted(y, x, d);
+      bool conditionB = false;
+      if (!conditionA) {
+        const double before = std::min(minAngle(x, y, c), minAngle(y, x, d));
+        const double after = std::min(minAngle(c, d, y), minAngle(d, c, x));
+        conditionB = after > before + kAngleGain;
+      }
+      if (!conditionA && !conditionB) continue;
+
+      const bool flippable = mesh_.canFlip(h) && !isInverted(c, d, y) && !isInverted(d, c, x);
+      if (!flippable) {
+        deferred_.emplace_back(a, b);
+        continue;
+      }
+      if (flips == budget) {  // the guard: stop here, leave the rest as it is
+        ++stats_.flipGuardHits;
+        stats_.flips += static_cast<std::int64_t>(flips);
+        stack_.clear();
+        deferred_.clear();
+        return;
+      }
+      mesh_.flip(h);
+      ++flips;
+      ++count;
+      if (recordTouched_) {
+        touchedFaces_.push_back(TriMesh::face(h));
+        touchedFaces_.push_back(TriMesh::face(mesh_.opposite(h)));
+      }
+      pushEdge(x, c);
+      pushEdge(c, y);
+      pushEdge(y, d);
+      pushEdge(d, x);
+    }
+    if (!deferred_.empty() && count > 0) stack_.swap(deferred_);
+    deferred_.clear();
+  }
+  stats_.flips += static_cast<std::int64_t>(flips);
+}
+
+void PatchRemesher::pushLinkEdges(Index v) {
+  mesh_.forEachOutgoing(v, [&](Index h) {
+    const Index n = TriMesh::next(h);
+    pushEdge(mesh_.from(n), mesh_.to(n));
+  });
+}
+
+}  // namespace remesh6d

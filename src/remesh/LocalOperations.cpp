@@ -1,0 +1,113 @@
+// Local operations of Section 4.3 with their geometric checks: vertex insertion
+// on an edge and edge collapse, each followed by FLIPEDGES on the link edges; the
+// inverted-face test of Section 4.1 and the 6D quality measures they rely on.
+#include <cmath>
+
+#include "remesh/PatchRemesher.hpp"
+
+namespace remesh6d {
+
+PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const RemeshOptions& options)
+    : mesh_(mesh),
+      surface_(surface),
+      options_(options),
+      metric_(options.normalWeight()),
+      cosInversion_(std::cos(options.inversionAngleDeg * kDegree)),
+      longLength_(1.5 * options.targetLength),
+      shortLength_(0.5 * options.targetLength),
+      minAngle_(options.minAngleDeg * kDegree),
+      maxAngle_((180.0 - 2.0 * options.minAngleDeg) * kDegree) {}
+
+bool PatchRemesher::isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
+                                 const Vec3& pc, const Vec2& uvc) const {
+  const Vec3 n = (pb - pa).cross(pc - pa);
+  const double len = n.norm();
+  if (!(len > 0.0)) return true;
+  const Vec2 hint =
+      surface_.blendParameters(surface_.blendParameters(uva, uvb, 0.5), uvc, 1.0 / 3.0);
+  const SurfacePoint q = surface_.closestPoint((pa + pb + pc) / 3.0, &hint);
+  return n.dot(q.n) < cosInversion_ * len;
+}
+
+bool PatchRemesher::isInverted(Index a, Index b, Index c) const {
+  const auto& va = mesh_.vertex(a);
+  const auto& vb = mesh_.vertex(b);
+  const auto& vc = mesh_.vertex(c);
+  return isInvertedAt(va.x, va.uv, vb.x, vb.uv, vc.x, vc.uv);
+}
+
+double PatchRemesher::minAngle(Index a, Index b, Index c) const {
+  return metric_.minAngle(mesh_.position(a), mesh_.normal(a), mesh_.position(b), mesh_.normal(b),
+                          mesh_.position(c), mesh_.normal(c));
+}
+
+double PatchRemesher::length(Index a, Index b) const {
+  return metric_.length(mesh_.position(a), mesh_.normal(a), mesh_.position(b), mesh_.normal(b));
+}
+
+double PatchRemesher::faceMinAngle(Index f) const {
+  const auto t = mesh_.faceVertices(f);
+  return minAngle(t[0], t[1], t[2]);
+}
+
+double PatchRemesher::vertexMinAngle(Index v) const {
+  double worst = kPi;
+  mesh_.forEachOutgoing(v,
+                        [&](Index h) { worst = std::min(worst, faceMinAngle(TriMesh::face(h))); });
+  return worst;
+}
+
+PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
+  if (mesh_.isLockedEdge(h)) return TriMesh::kInvalid;
+  const auto& va = mesh_.vertex(mesh_.from(h));
+  const auto& vb = mesh_.vertex(mesh_.to(h));
+  const Vec2 hint = surface_.blendParameters(va.uv, vb.uv, 0.5);
+  const SurfacePoint q = surface_.closestPoint(0.5 * (va.x + vb.x), &hint);
+  const Index v = mesh_.split(h, TriMesh::makeVertex(q.x, q.n, q.uv));
+  if (v == TriMesh::kInvalid) return v;
+  ++stats_.splits;
+  pushLinkEdges(v);
+  flipEdges();
+  return v;
+}
+
+bool PatchRemesher::collapseOnto(Index h, double maxLength) {
+  const Index a = mesh_.from(h), b = mesh_.to(h);
+  if (mesh_.isLocked(a) || !mesh_.canCollapse(h)) return false;
+  const Index f = TriMesh::face(h);
+  const Index g = mesh_.opposite(h);
+  const Index gf = g == TriMesh::kInvalid ? TriMesh::kInvalid : TriMesh::face(g);
+  const auto& vb = mesh_.vertex(b);
+
+  // The faces of a that survive, with a replaced by b: no long edge, no inversion.
+  ring_.clear();
+  mesh_.forEachOutgoing(a, [&](Index e) { ring_.push_back(e); });
+  for (Index e : ring_) {
+    const Index fe = TriMesh::face(e);
+    if (fe == f || fe == gf) continue;
+    for (const Index p : {mesh_.to(e), mesh_.from(TriMesh::prev(e))})
+      if (metric_.length(vb.x, vb.n, mesh_.position(p), mesh_.normal(p)) > maxLength) return false;
+  }
+  for (Index e : ring_) {
+    const Index fe = TriMesh::face(e);
+    if (fe == f || fe == gf) continue;
+    const auto& vp = mesh_.vertex(mesh_.to(e));
+    const auto& vr = mesh_.vertex(mesh_.from(TriMesh::prev(e)));
+    if (isInvertedAt(vb.x, vb.uv, vp.x, vp.uv, vr.x, vr.uv)) return false;
+  }
+  if (mesh_.collapse(h) == TriMesh::kInvalid) return false;
+  ++stats_.collapses;
+  pushLinkEdges(b);
+  flipEdges();
+  return true;
+}
+
+bool PatchRemesher::collapseEdge(Index h, double maxLength) {
+  if (mesh_.isLockedEdge(h)) return false;
+  const Index a = mesh_.from(h), b = mesh_.to(h);
+  if (collapseOnto(h, maxLength)) return true;
+  const Index back = mesh_.findHalfedge(b, a);
+  return back != TriMesh::kInvalid && collapseOnto(back, maxLength);
+}
+
+}  // namespace remesh6d

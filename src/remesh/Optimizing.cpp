@@ -1,0 +1,70 @@
+// OPTIMIZING (Fig. 8 of the paper):
+//   theta_max := 180 - 2 theta_min
+//   collapse too short edges
+//   for i in 1..I:
+//     for j in 1..J:
+//       for k in 1..K: smooth all vertices
+//       collapse edges for removing angles < theta_min
+//     split edges for removing angles >= theta_max
+#include "remesh/PatchRemesher.hpp"
+
+namespace remesh6d {
+
+void PatchRemesher::optimizing() {
+  collapseShortEdges();
+  for (int i = 0; i < options_.outerIterations; ++i) {
+    for (int j = 0; j < options_.collapseIterations; ++j) {
+      for (int k = 0; k < options_.smoothIterations; ++k) smoothAllVertices();
+      collapseSmallAngles();
+    }
+    splitLargeAngles();
+  }
+}
+
+// An edge is too short below L / 2; a collapse must not make an edge longer than
+// 1.5 L, or SAMPLING's work would be undone.
+void PatchRemesher::collapseShortEdges() {
+  for (Index f = 0; f < mesh_.faceSlots(); ++f) {
+    for (int i = 0; i < 3 && mesh_.faceAlive(f); ++i) {
+      const Index h = 3 * f + i;
+      if (mesh_.isLockedEdge(h) || length(mesh_.from(h), mesh_.to(h)) >= shortLength_) continue;
+      if (collapseEdge(h, longLength_)) i = -1;  // face f may hold new short edges
+    }
+  }
+}
+
+// The edge opposite a face's smallest angle is its shortest; removing it removes
+// the angle (a needle). Caps, whose small angles sit beside a long edge, are the
+// split's job below.
+void PatchRemesher::collapseSmallAngles() {
+  for (Index f = 0; f < mesh_.faceSlots(); ++f) {
+    if (!mesh_.faceAlive(f)) continue;
+    double angles[3];
+    const auto t = mesh_.faceVertices(f);
+    metric_.angles(mesh_.position(t[0]), mesh_.normal(t[0]), mesh_.position(t[1]),
+                   mesh_.normal(t[1]), mesh_.position(t[2]), mesh_.normal(t[2]), angles);
+    int smallest = 0;
+    for (int i = 1; i < 3; ++i)
+      if (angles[i] < angles[smallest]) smallest = i;
+    if (angles[smallest] >= minAngle_) continue;
+    collapseEdge(3 * f + (smallest + 1) % 3, longLength_);  // the edge opposite corner i
+  }
+}
+
+void PatchRemesher::splitLargeAngles() {
+  const Index slots = mesh_.faceSlots();  // faces made by these splits wait for the next round
+  for (Index f = 0; f < slots; ++f) {
+    if (!mesh_.faceAlive(f)) continue;
+    double angles[3];
+    const auto t = mesh_.faceVertices(f);
+    metric_.angles(mesh_.position(t[0]), mesh_.normal(t[0]), mesh_.position(t[1]),
+                   mesh_.normal(t[1]), mesh_.position(t[2]), mesh_.normal(t[2]), angles);
+    int largest = 0;
+    for (int i = 1; i < 3; ++i)
+      if (angles[i] > angles[largest]) largest = i;
+    if (angles[largest] < maxAngle_) continue;
+    splitEdge(3 * f + (largest + 1) % 3);
+  }
+}
+
+}  // namespace remesh6d

@@ -1,0 +1,82 @@
+// The patch stage of the method: one object per patch, holding the mesh, the
+// surface, the 6D metric and the scratch stacks reused by every operation (so the
+// hot loops allocate nothing once warmed up). Its methods are spread over one
+// file per operator: FlipEdges.cpp, Sampling.cpp, Optimizing.cpp, Smoothing.cpp,
+// LocalOperations.cpp.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "geometry/Surface.hpp"
+#include "mesh/TriMesh.hpp"
+#include "metric/Metric6D.hpp"
+#include "remesh/RemeshOptions.hpp"
+#include "remesh/RemeshStats.hpp"
+
+namespace remesh6d {
+
+class PatchRemesher {
+ public:
+  using Index = TriMesh::Index;
+
+  PatchRemesher(TriMesh& mesh, const Surface& surface, const RemeshOptions& options);
+
+  void sampling();    // SAMPLING, Fig. 7
+  void optimizing();  // OPTIMIZING, Fig. 8
+  const RemeshStats& stats() const { return stats_; }
+
+  // Lawson-like flips of Fig. 5 on the edges pushed by pushEdge / pushLinkEdges.
+  void flipEdges();
+
+  // ---- quality and geometry predicates (LocalOperations.cpp) -----------------
+  // Section 4.1: the face normal and the surface normal at the closest point of
+  // the centroid are more than the threshold apart (degenerate faces count too).
+  bool isInverted(Index a, Index b, Index c) const;
+  bool isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
+                    const Vec3& pc, const Vec2& uvc) const;
+  double minAngle(Index a, Index b, Index c) const;
+  double length(Index a, Index b) const;
+  double faceMinAngle(Index f) const;
+
+ private:
+  // ---- local operations with their geometric checks (LocalOperations.cpp) -----
+  // Splits edge h at the surface point closest to its midpoint, then FLIPEDGES on
+  // the link edges of the new vertex. Returns the new vertex or kInvalid.
+  Index splitEdge(Index h);
+  // Collapses edge a-b by removing `remove` onto its other end when no face would
+  // invert and no edge at the kept vertex would exceed maxLength; FLIPEDGES after.
+  bool collapseEdge(Index h, double maxLength);
+  bool collapseOnto(Index h, double maxLength);  // removes from(h) only
+
+  // ---- optimizing phases (Optimizing.cpp, Smoothing.cpp) ----------------------
+  void collapseShortEdges();
+  void collapseSmallAngles();
+  void splitLargeAngles();
+  void smoothAllVertices();
+  bool smoothVertex(Index v);
+
+  void pushEdge(Index a, Index b) { stack_.emplace_back(a, b); }
+  void pushLinkEdges(Index v);
+  double vertexMinAngle(Index v) const;
+
+  TriMesh& mesh_;
+  const Surface& surface_;
+  RemeshOptions options_;
+  Metric6D metric_;
+  double cosInversion_;
+  double longLength_;   // 1.5 L: SAMPLING splits beyond it
+  double shortLength_;  // L / 2: OPTIMIZING collapses below it
+  double minAngle_;     // theta_min (radians)
+  double maxAngle_;     // theta_max = 180 deg - 2 theta_min
+
+  // FLIPEDGES' two stacks S and S1, as vertex pairs (half-edge slots are reused
+  // by flips, vertex pairs stay meaningful).
+  std::vector<std::pair<Index, Index>> stack_, deferred_;
+  std::vector<Index> touchedFaces_;  // faces changed by flips (SAMPLING's "update Q")
+  bool recordTouched_ = false;
+  std::vector<Index> ring_;  // scratch: a vertex's outgoing half-edges
+  RemeshStats stats_;
+};
+
+}  // namespace remesh6d

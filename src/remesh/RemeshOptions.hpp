@@ -1,0 +1,23 @@
+// The parameters of the method (Sections 4.1-4.5), in one place.
+#pragma once
+
+namespace remesh6d {
+
+struct RemeshOptions {
+  double targetLength = 0.0;        // L (L_min of the paper), a 6D length; must be > 0
+  double anisotropy = 1.0;          // s >= 0; 0 gives a plain isotropic remesher
+  double scale = 1.0;               // h: mean bounding-box dimension of the whole model
+  double minAngleDeg = 30.0;        // theta_min; theta_max = 180 - 2 theta_min
+  int outerIterations = 2;          // I of Fig. 8
+  int collapseIterations = 2;       // J of Fig. 8
+  int smoothIterations = 3;         // K of Fig. 8
+  double inversionAngleDeg = 90.0;  // Section 4.1 inverted-face threshold
+  double relaxation = 0.5;          // smoothing step towards the barycentre
+  // FLIPEDGES guard: at most this many flips per call per edge on its input stack
+  // (plus a constant), since the paper leaves its termination unproven.
+  int flipBudgetPerEdge = 8;
+
+  double normalWeight() const { return scale * anisotropy; }  // h * s
+};
+
+}  // namespace remesh6d
