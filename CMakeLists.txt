@@ -19,7 +19,7 @@ add_compile_options(-Wall -Wextra)
 # The core knows nothing of Gmsh: mesh, metric, geometry, remesh, initial, report.
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
   src/mesh/*.cpp src/metric/*.cpp src/geometry/*.cpp src/geometry/analytic/*.cpp
-  src/remesh/*.cpp src/initial/*.cpp src/report/*.cpp)
+  src/remesh/*.cpp src/initial/*.cpp src/report/*.cpp src/pipeline/*.cpp)
 add_library(remesh6d_core STATIC ${CORE_SOURCES})
 target_include_directories(remesh6d_core PUBLIC src)
 target_link_libraries(remesh6d_core PUBLIC Eigen3::Eigen Threads::Threads)

@@ -10,6 +10,11 @@
 // Edges that need a flip but are not flippable wait on S1 and are tried again as
 // long as the previous sweep flipped something. Termination is not proven in the
 // paper, so a flip budget bounds every call; hitting it is counted.
+//
+// One addition to (b): the new edge may not be longer than both 1.5 L and the old
+// edge (see below); on a plane with a large L this is Lawson's flip unchanged.
+#include <algorithm>
+
 #include "remesh/PatchRemesher.hpp"
 
 namespace remesh6d {
@@ -42,7 +47,10 @@ void PatchRemesher::flipEdges() {
       if (!conditionA) {
         const double before = std::min(minAngle(x, y, c), minAngle(y, x, d));
         const double after = std::min(minAngle(c, d, y), minAngle(d, c, x));
-        conditionB = after > before + kAngleGain;
+        // A quality flip may not make an edge that SAMPLING would split again: on
+        // a curved patch that would undo the split that made c or d, forever.
+        conditionB = after > before + kAngleGain &&
+                     length(c, d) <= std::max(longLength_, length(x, y));
       }
       if (!conditionA && !conditionB) continue;
 

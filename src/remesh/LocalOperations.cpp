@@ -63,6 +63,21 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   const auto& vb = mesh_.vertex(mesh_.to(h));
   const Vec2 hint = surface_.blendParameters(va.uv, vb.uv, 0.5);
   const SurfacePoint q = surface_.closestPoint(0.5 * (va.x + vb.x), &hint);
+  // On a crude mesh the snapped point can turn a new face over; FLIPEDGES would
+  // then flip the edge back and the split would repeat forever. Refuse such a
+  // split unless the old faces were inverted already; refining the neighbours
+  // first usually makes it possible later.
+  const Index g = mesh_.opposite(h);
+  for (const Index e : {h, g}) {
+    if (e == TriMesh::kInvalid) continue;
+    const auto& p = mesh_.vertex(mesh_.from(e));
+    const auto& r = mesh_.vertex(mesh_.to(e));
+    const auto& c = mesh_.vertex(mesh_.from(TriMesh::prev(e)));
+    if (isInvertedAt(p.x, p.uv, r.x, r.uv, c.x, c.uv)) continue;
+    if (isInvertedAt(p.x, p.uv, q.x, q.uv, c.x, c.uv) ||
+        isInvertedAt(q.x, q.uv, r.x, r.uv, c.x, c.uv))
+      return TriMesh::kInvalid;
+  }
   const Index v = mesh_.split(h, TriMesh::makeVertex(q.x, q.n, q.uv));
   if (v == TriMesh::kInvalid) return v;
   ++stats_.splits;

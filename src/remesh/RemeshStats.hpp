@@ -10,7 +10,8 @@ struct RemeshStats {
   std::int64_t splits = 0;
   std::int64_t collapses = 0;
   std::int64_t moves = 0;
-  std::int64_t flipGuardHits = 0;  // FLIPEDGES calls stopped by the flip budget
+  std::int64_t flipGuardHits = 0;   // FLIPEDGES calls stopped by the flip budget
+  std::int64_t splitGuardHits = 0;  // SAMPLING runs stopped by the split budget
   double samplingSeconds = 0.0;
   double optimizingSeconds = 0.0;
 
@@ -20,6 +21,7 @@ struct RemeshStats {
     collapses += o.collapses;
     moves += o.moves;
     flipGuardHits += o.flipGuardHits;
+    splitGuardHits += o.splitGuardHits;
     samplingSeconds += o.samplingSeconds;
     optimizingSeconds += o.optimizingSeconds;
     return *this;

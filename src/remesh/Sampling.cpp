@@ -1,47 +1,80 @@
 // SAMPLING (Fig. 7 of the paper):
 //   while Q is non-empty: pop f; e := the longest edge of f;
 //     if |e|_6d > 1.5 L: split e at the surface point closest to its midpoint; update Q.
-// Feature and boundary edges are never split here (the curve stage sampled them),
-// so "longest" means the longest edge that may be split.
+// Feature and boundary edges are never split here (the curve stage sampled them):
+// a face whose longest edge is one of them is left as it is.
+//
+// A split may be refused (it would invert a face of a crude mesh); such faces are
+// retried once the queue is empty, as long as the previous round split something,
+// since refining their neighbours usually makes the split possible.
 #include "remesh/PatchRemesher.hpp"
 
 namespace remesh6d {
 
+namespace {
+// The split guard: far more splits than the output can hold means a cycle.
+constexpr double kSplitBudgetPerTriangle = 20.0;
+}  // namespace
+
 void PatchRemesher::sampling() {
-  std::vector<Index> queue;
+  double area = 0.0;
+  std::vector<Index> queue, refused;
   queue.reserve(2 * static_cast<std::size_t>(mesh_.faceSlots()));
-  for (Index f = 0; f < mesh_.faceSlots(); ++f)
-    if (mesh_.faceAlive(f)) queue.push_back(f);
+  for (Index f = 0; f < mesh_.faceSlots(); ++f) {
+    if (!mesh_.faceAlive(f)) continue;
+    queue.push_back(f);
+    const auto t = mesh_.faceVertices(f);
+    area += metric_.area(mesh_.position(t[0]), mesh_.normal(t[0]), mesh_.position(t[1]),
+                         mesh_.normal(t[1]), mesh_.position(t[2]), mesh_.normal(t[2]));
+  }
+  const double equilateral = 0.4330127018922193 * options_.targetLength * options_.targetLength;
+  const auto budget = static_cast<std::int64_t>(
+      kSplitBudgetPerTriangle * (area / equilateral + static_cast<double>(queue.size())));
 
   recordTouched_ = true;
-  std::size_t head = 0;
-  while (head < queue.size()) {
-    const Index f = queue[head++];
-    if (!mesh_.faceAlive(f)) continue;
-    Index longest = TriMesh::kInvalid;
-    double longestLength = longLength_;
-    for (int i = 0; i < 3; ++i) {
-      const Index h = 3 * f + i;
-      if (mesh_.isLockedEdge(h)) continue;
-      const double l = length(mesh_.from(h), mesh_.to(h));
-      if (l > longestLength) {
-        longestLength = l;
-        longest = h;
+  std::int64_t splits = 0;
+  for (bool progress = true; progress && !queue.empty();) {
+    progress = false;
+    std::size_t head = 0;
+    while (head < queue.size()) {
+      const Index f = queue[head++];
+      if (!mesh_.faceAlive(f)) continue;
+      Index longest = 3 * f;
+      double longestLength = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        const double l = length(mesh_.corner(f, i), mesh_.corner(f, (i + 1) % 3));
+        if (l > longestLength) {
+          longestLength = l;
+          longest = 3 * f + i;
+        }
+      }
+      if (longestLength <= longLength_ || mesh_.isLockedEdge(longest)) continue;
+      if (splits == budget) {
+        ++stats_.splitGuardHits;
+        queue.clear();
+        refused.clear();
+        break;
+      }
+
+      touchedFaces_.clear();
+      const Index v = splitEdge(longest);
+      if (v == TriMesh::kInvalid) {
+        refused.push_back(f);
+        continue;
+      }
+      ++splits;
+      progress = true;
+      // Update Q: the faces around the new vertex and those the flips changed.
+      mesh_.forEachOutgoing(v, [&](Index h) { queue.push_back(TriMesh::face(h)); });
+      queue.insert(queue.end(), touchedFaces_.begin(), touchedFaces_.end());
+      // Keep the queue's memory proportional to the mesh, not to the work done.
+      if (head > queue.size() / 2 && head > 4096) {
+        queue.erase(queue.begin(), queue.begin() + static_cast<std::ptrdiff_t>(head));
+        head = 0;
       }
     }
-    if (longest == TriMesh::kInvalid) continue;
-
-    touchedFaces_.clear();
-    const Index v = splitEdge(longest);
-    if (v == TriMesh::kInvalid) continue;
-    // Update Q: the faces around the new vertex and those the flips changed.
-    mesh_.forEachOutgoing(v, [&](Index h) { queue.push_back(TriMesh::face(h)); });
-    queue.insert(queue.end(), touchedFaces_.begin(), touchedFaces_.end());
-    // Keep the queue's memory proportional to the mesh, not to the work done.
-    if (head > queue.size() / 2 && head > 4096) {
-      queue.erase(queue.begin(), queue.begin() + static_cast<std::ptrdiff_t>(head));
-      head = 0;
-    }
+    queue.swap(refused);
+    refused.clear();
   }
   recordTouched_ = false;
   touchedFaces_.clear();

@@ -1,0 +1,317 @@
+#include "cad/CadRemesher.hpp"
+
+#include <gmsh.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "cad/CadExtraction.hpp"
+#include "cad/GmshCurve.hpp"
+#include "cad/GmshSession.hpp"
+#include "cad/PatchStage.hpp"
+#include "cad/Stitcher.hpp"
+#include "cad/TemporaryOutput.hpp"
+#include "metric/Metric6D.hpp"
+
+namespace remesh6d {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Runs fn(i) for i in [0, n) on `threads` threads. Work is handed out by an atomic
+// counter, results go to slots indexed by i, so the outcome does not depend on
+// the thread count. The exception of the lowest failing i is rethrown.
+template <class Fn>
+void parallelFor(std::size_t n, int threads, Fn&& fn) {
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
+      try {
+        fn(i);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  const int count = std::max(1, std::min<int>(threads, static_cast<int>(n)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < count; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+std::string fixed(double v, int digits = 2) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+bool patchQualityReached(const QualitySummary& q, const std::vector<double>& minAngles,
+                         double minAngleDeg) {
+  if (q.inverted > 0) return false;
+  const auto good = std::count_if(minAngles.begin(), minAngles.end(),
+                                  [&](double a) { return a >= 0.5 * minAngleDeg; });
+  return minAngles.empty() || static_cast<double>(good) >= 0.99 * static_cast<double>(minAngles.size());
+}
+
+CadRemeshSummary remeshCadFile(const std::string& input, const std::string& output,
+                               const CadRemeshOptions& options) {
+  const auto start = Clock::now();
+  const RemeshOptions& ro = options.remesh;
+  if (!(ro.anisotropy >= 0.0) || !std::isfinite(ro.anisotropy))
+    throw std::invalid_argument("--anisotropy must be >= 0 (got " + std::to_string(ro.anisotropy) + ")");
+  if (ro.targetLength < 0.0 || !std::isfinite(ro.targetLength) ||
+      (ro.targetLength == 0.0 && !(options.relativeSize > 0.0) && options.targetTriangles <= 0))
+    throw std::invalid_argument("--size must be > 0 (or give a relative size or a triangle count)");
+  auto report = [&](const std::string& line) {
+    if (options.progress) options.progress(line);
+  };
+
+  std::unique_ptr<GmshSession> ownSession;
+  if (!GmshSession::active()) ownSession = std::make_unique<GmshSession>(options.verbosity);
+  TemporaryOutput out(output);  // fails now, not after the work, when the folder is missing
+
+  CadRemeshSummary summary;
+  auto t = Clock::now();
+  loadCadFile(input, options.healing, options.gmshNumbers);
+  summary.loadSeconds = since(t);
+  t = Clock::now();
+  makeInitialMesh(input, options.initialSize, options.gmshNumbers);
+  summary.initialMeshSeconds = since(t);
+  t = Clock::now();
+  const CadModelData model = gmshCall("'" + input + "'", [] { return extractModel(); });
+  summary.extractSeconds = since(t);
+  summary.box = model.box;
+  summary.points = static_cast<int>(model.points.size());
+  summary.curves = static_cast<int>(model.curves.size());
+  summary.surfaces = static_cast<int>(model.patches.size());
+  summary.volumes = static_cast<int>(model.volumes.size());
+  for (const auto& p : model.patches) summary.initialTriangles += static_cast<long>(p.triangles.size());
+  report("load: " + std::to_string(summary.surfaces) + " surfaces, " + std::to_string(summary.curves) +
+         " curves, " + std::to_string(summary.points) + " points, " + std::to_string(summary.volumes) +
+         " volumes; initial mesh " + std::to_string(summary.initialTriangles) + " triangles (" +
+         fixed(summary.loadSeconds + summary.initialMeshSeconds + summary.extractSeconds) + " s)");
+
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  summary.threads = threads;
+
+  // The surfaces query Gmsh while they are built: do it on this thread.
+  std::vector<std::unique_ptr<PatchJob>> jobs;
+  std::map<int, const PatchJob*> jobByTag;
+  for (const auto& p : model.patches) {
+    jobs.push_back(std::make_unique<PatchJob>(p, model));
+    jobByTag[p.tag] = jobs.back().get();
+  }
+
+  RemeshOptions used = ro;
+  used.scale = model.box.meanDimension();
+  if (used.targetLength <= 0.0 && options.relativeSize > 0.0)
+    used.targetLength = options.relativeSize * model.box.diagonal();
+  if (used.targetLength <= 0.0) {
+    // n equilateral 6D triangles of side L cover the 6D area: A6 = n sqrt(3)/4 L^2.
+    const Metric6D metric(used.normalWeight());
+    double area6 = 0.0;
+    for (const auto& job : jobs) {
+      const CadPatch& p = job->patch();
+      for (std::size_t f = 0; f < p.triangles.size(); ++f) {
+        const auto& tri = p.triangles[f];
+        Vec3 n[3];
+        for (int k = 0; k < 3; ++k) n[k] = job->surface().evaluate(p.cornerUV[f][k]).n;
+        area6 += metric.area(p.nodes[tri[0]].x, n[0], p.nodes[tri[1]].x, n[1], p.nodes[tri[2]].x, n[2]);
+      }
+    }
+    used.targetLength = std::sqrt(area6 / (static_cast<double>(options.targetTriangles) * std::sqrt(3.0) / 4.0));
+  }
+  if (!(used.targetLength > 0.0)) throw std::invalid_argument("--size must be > 0");
+  summary.used = used;
+
+  // ---- curve stage: every curve once, its length the max over its patches ----
+  t = Clock::now();
+  CurveTargets targets;
+  {
+    std::vector<std::vector<CurveNode>> resampled(model.curves.size());
+    parallelFor(model.curves.size(), threads, [&](std::size_t i) {
+      const CadCurve& c = model.curves[i];
+      if (c.degenerate || c.nodes.size() < 2) return;
+      std::vector<CurveNode> nodes;
+      for (std::size_t k = 0; k < c.nodes.size(); ++k) nodes.push_back(CurveNode{c.x[k], c.t[k]});
+      std::vector<std::unique_ptr<GmshCurveSide>> sides;
+      std::vector<const CurveSide*> sidePtrs;
+      for (int s : c.surfaces)
+        if (const auto it = jobByTag.find(s); it != jobByTag.end()) {
+          sides.push_back(std::make_unique<GmshCurveSide>(c.tag, s, it->second->patch().normalSign));
+          sidePtrs.push_back(sides.back().get());
+        }
+      // A free curve (no surface) keeps Gmsh's nodes: no normal to measure with.
+      if (sidePtrs.empty()) {
+        resampled[i] = std::move(nodes);
+        return;
+      }
+      const GmshCurve curve(c);
+      resampled[i] = gmshCall("curve " + std::to_string(c.tag),
+                              [&] { return resampleCurve(curve, sidePtrs, nodes, used); });
+    });
+    long curveNodes = 0;
+    for (std::size_t i = 0; i < model.curves.size(); ++i)
+      if (!resampled[i].empty()) {
+        curveNodes += static_cast<long>(resampled[i].size());
+        targets[model.curves[i].tag] = std::move(resampled[i]);
+      }
+    summary.curveSeconds = since(t);
+    report("curves: " + std::to_string(targets.size()) + " curves resampled, " + std::to_string(curveNodes) +
+           " nodes (" + fixed(summary.curveSeconds) + " s)");
+  }
+
+  // ---- patch stage ----
+  t = Clock::now();
+  std::vector<long> kept(jobs.size(), 0);
+  for (int round = 0; round < 4; ++round) {
+    std::vector<std::map<int, std::vector<CurveNode>>> extras(jobs.size());
+    parallelFor(jobs.size(), threads, [&](std::size_t i) {
+      extras[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] { return jobs[i]->conform(targets); });
+    });
+    // A chain node a patch could not remove goes onto the curve for every patch
+    // sharing it: conformity first, the curve's spacing second.
+    bool changed = false;
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+      for (const auto& [curve, nodes] : extras[i]) {
+        auto& target = targets[curve];
+        for (const CurveNode& n : nodes) {
+          if (std::any_of(target.begin(), target.end(), [&](const CurveNode& m) { return m.x == n.x; })) continue;
+          const auto at = std::upper_bound(target.begin() + 1, target.end() - 1, n.t,
+                                           [](double v, const CurveNode& m) { return v < m.t; });
+          target.insert(at, n);
+          kept[i] += 1;
+          changed = true;
+        }
+      }
+    if (!changed) break;
+  }
+
+  std::vector<RemeshStats> stats(jobs.size());
+  parallelFor(jobs.size(), threads, [&](std::size_t i) {
+    stats[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] { return jobs[i]->remesh(used); });
+  });
+  summary.patchSeconds = since(t);
+
+  // ---- per-patch results and quality (no Gmsh writes yet) ----
+  std::vector<StitchPatch> stitched(jobs.size());
+  summary.patches.resize(jobs.size());
+  parallelFor(jobs.size(), threads, [&](std::size_t i) {
+    TriMesh& mesh = jobs[i]->mesh();
+    StitchPatch& sp = stitched[i];
+    sp.tag = jobs[i]->patch().tag;
+    std::vector<long> index(static_cast<std::size_t>(mesh.vertexSlots()), 0);
+    for (TriMesh::Index v = 0; v < mesh.vertexSlots(); ++v) {
+      if (!mesh.vertexAlive(v)) continue;
+      if (mesh.isLocked(v)) {
+        index[static_cast<std::size_t>(v)] = -static_cast<long>(sp.boundaryX.size()) - 1;
+        sp.boundaryX.push_back(mesh.position(v));
+      } else {
+        index[static_cast<std::size_t>(v)] = static_cast<long>(sp.interiorX.size());
+        sp.interiorX.push_back(mesh.position(v));
+        sp.interiorUV.push_back(mesh.vertex(v).uv);
+      }
+    }
+    for (TriMesh::Index f = 0; f < mesh.faceSlots(); ++f) {
+      if (!mesh.faceAlive(f)) continue;
+      const auto c = mesh.faceVertices(f);
+      sp.triangles.push_back({index[static_cast<std::size_t>(c[0])], index[static_cast<std::size_t>(c[1])],
+                              index[static_cast<std::size_t>(c[2])]});
+    }
+    sp.faceValues = faceMinAngles(mesh, used.normalWeight());
+    CadPatchSummary& ps = summary.patches[i];
+    ps.tag = sp.tag;
+    ps.stats = stats[i];
+    ps.curveNodesKept = kept[i];
+    ps.quality = gmshCall("surface " + std::to_string(sp.tag), [&] {
+      return summarizeQuality(mesh, used.normalWeight(), used.targetLength, &jobs[i]->surface(),
+                              used.inversionAngleDeg);
+    });
+    ps.qualityReached = patchQualityReached(ps.quality, sp.faceValues, used.minAngleDeg);
+  });
+  double angleSum = 0.0;
+  summary.minAngleDeg = 180.0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const CadPatchSummary& ps = summary.patches[i];
+    summary.stats += ps.stats;
+    summary.triangles += ps.quality.triangles;
+    angleSum += ps.quality.meanMinAngleDeg * static_cast<double>(ps.quality.triangles);
+    if (ps.quality.triangles > 0) summary.minAngleDeg = std::min(summary.minAngleDeg, ps.quality.minAngleDeg);
+    if (!ps.qualityReached) summary.degraded.push_back(ps.tag);
+  }
+  summary.meanMinAngleDeg = summary.triangles ? angleSum / static_cast<double>(summary.triangles) : 0.0;
+  report("patches: " + std::to_string(jobs.size()) + " surfaces, " + std::to_string(summary.triangles) +
+         " triangles, smallest / mean 6D angle " + fixed(summary.minAngleDeg, 1) + " / " +
+         fixed(summary.meanMinAngleDeg, 1) + " deg, " + std::to_string(summary.degraded.size()) +
+         " below the quality asked (" + fixed(summary.patchSeconds) + " s on " + std::to_string(threads) +
+         " threads)");
+
+  // ---- stitch, volume, write ----
+  t = Clock::now();
+  const StitchResult written =
+      gmshCall("cannot write the mesh back on '" + input + "'", [&] { return stitch(model, targets, stitched); });
+  summary.nodes = written.nodes;
+  summary.stitchSeconds = since(t);
+  if (written.unresolved > 0)
+    throw std::runtime_error("'" + input + "': " + std::to_string(written.unresolved) +
+                             " patch boundary nodes match no curve node (non-conforming patches)");
+
+  if (options.volume && !model.volumes.empty()) {
+    t = Clock::now();
+    gmshCall("'" + input + "': volume meshing failed", [] { gmsh::model::mesh::generate(3); });
+    std::vector<std::size_t> tets, tetNodes;
+    gmsh::model::mesh::getElementsByType(4, tets, tetNodes);
+    summary.tetrahedra = static_cast<long>(tets.size());
+    summary.volumeSeconds = since(t);
+    report("volume: " + std::to_string(summary.tetrahedra) + " tetrahedra (" + fixed(summary.volumeSeconds) + " s)");
+  }
+
+  t = Clock::now();
+  gmshCall("cannot write '" + output + "'", [&] {
+    gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+    gmsh::option::setNumber("Mesh.Binary", 0);
+    applyGmshNumbers(options.gmshNumbers);
+    gmsh::write(out.path());
+    if (lowerExtension(output) == ".msh") {
+      std::string modelName;
+      gmsh::model::getCurrent(modelName);
+      const int view = gmsh::view::add("min 6D angle");
+      std::vector<std::vector<double>> data;
+      data.reserve(written.triangleValues.size());
+      for (double v : written.triangleValues) data.push_back({v});
+      gmsh::view::addModelData(view, 0, modelName, "ElementData", written.triangleTags, data, 0.0, 1);
+      gmsh::option::setNumber("PostProcessing.SaveMesh", 0);
+      gmsh::option::setNumber("PostProcessing.SaveInterpolationMatrices", 0);
+      gmsh::view::write(view, out.path(), true);
+      gmsh::view::remove(view);
+    }
+  });
+  out.commit();
+  summary.writeSeconds = since(t);
+  summary.totalSeconds = since(start);
+  report("write: " + output + " (" + fixed(summary.writeSeconds) + " s); total " + fixed(summary.totalSeconds) + " s");
+  return summary;
+}
+
+}  // namespace remesh6d

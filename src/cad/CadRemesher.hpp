@@ -1,0 +1,73 @@
+// The CAD pipeline: load -> Gmsh's initial mesh -> extract -> curve stage ->
+// patch stage (parallel, deterministic) -> stitch back on the model's own
+// entities -> write (.msh with the "min 6D angle" view) [-> tetrahedra].
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cad/CadLoader.hpp"
+#include "geometry/Vec.hpp"
+#include "remesh/RemeshOptions.hpp"
+#include "remesh/RemeshStats.hpp"
+#include "report/MeshQuality.hpp"
+
+namespace remesh6d {
+
+struct CadRemeshOptions {
+  // L, s, theta_min, I, J, K, ... `remesh.scale` is replaced by the model's h
+  // (mean bounding-box dimension of the whole model, Section 4.1).
+  RemeshOptions remesh;
+  // When remesh.targetLength <= 0: L = relativeSize * diagonal, else L from
+  // targetTriangles and the 6D area of the initial mesh. One of the three is needed.
+  double relativeSize = 0.0;
+  long targetTriangles = 0;
+  HealingOptions healing;
+  double initialSize = 0.0;  // Gmsh's initial mesh size; <= 0: diagonal / 20
+  int threads = 0;           // 0: std::thread::hardware_concurrency()
+  bool volume = false;       // tetrahedra in every volume, in process, after the write-back
+  int verbosity = 0;         // of Gmsh (see GmshSession)
+  // "-setnumber Name value": applied after our own Gmsh options, so they win.
+  std::vector<std::pair<std::string, double>> gmshNumbers;
+  // Called with one line per stage ("curves: 48 curves, 612 nodes, 0.01 s").
+  std::function<void(const std::string&)> progress;
+};
+
+struct CadPatchSummary {
+  int tag = 0;
+  QualitySummary quality;  // triangles, smallest / mean 6D angle, inverted faces, lengths
+  bool qualityReached = true;
+  RemeshStats stats;
+  long curveNodesKept = 0;  // old chain nodes conformChain could not remove
+};
+
+struct CadRemeshSummary {
+  BoundingBox box;
+  RemeshOptions used;  // with L and h filled in
+  int points = 0, curves = 0, surfaces = 0, volumes = 0;
+  long initialTriangles = 0;
+  long triangles = 0, nodes = 0, tetrahedra = 0;
+  double minAngleDeg = 0.0, meanMinAngleDeg = 0.0;
+  std::vector<CadPatchSummary> patches;  // in surface tag order
+  std::vector<int> degraded;             // tags of patches below the quality asked
+  RemeshStats stats;
+  int threads = 1;
+  double loadSeconds = 0, initialMeshSeconds = 0, extractSeconds = 0, curveSeconds = 0,
+         patchSeconds = 0, stitchSeconds = 0, volumeSeconds = 0, writeSeconds = 0, totalSeconds = 0;
+};
+
+// Runs the whole pipeline from `input` to `output` (format by extension; .msh is
+// MSH 4.1 with the view). Uses the live GmshSession or its own. Throws
+// std::invalid_argument for bad options and std::runtime_error (one line, naming
+// the file) for bad input or a failed stage; no output file is left then.
+CadRemeshSummary remeshCadFile(const std::string& input, const std::string& output,
+                               const CadRemeshOptions& options);
+
+// The rule of the CLI's exit status 1, per patch: no inverted face and at least
+// 99 % of the faces with a smallest 6D angle >= theta_min / 2.
+bool patchQualityReached(const QualitySummary& quality, const std::vector<double>& minAngles,
+                         double minAngleDeg);
+
+}  // namespace remesh6d

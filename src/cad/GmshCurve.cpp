@@ -1,0 +1,140 @@
+#include "cad/GmshCurve.hpp"
+
+#include <gmsh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace remesh6d {
+
+namespace {
+
+struct Buffers {
+  std::vector<double> t = std::vector<double>(1);
+  std::vector<double> x, d1, d2, uv, n, xyz = std::vector<double>(3), closest, param;
+};
+Buffers& buffers() {
+  thread_local Buffers b;
+  return b;
+}
+
+Vec3 vec(const std::vector<double>& a) { return Vec3(a[0], a[1], a[2]); }
+
+}  // namespace
+
+GmshCurve::GmshCurve(const CadCurve& curve) : tag_(curve.tag), chainT_(curve.t), chainX_(curve.x) {
+  std::vector<double> tmin, tmax;
+  gmsh::model::getParametrizationBounds(1, tag_, tmin, tmax);
+  t0_ = tmin[0];
+  t1_ = tmax[0];
+}
+
+CurvePoint GmshCurve::evaluate(double t) const {
+  Buffers& b = buffers();
+  b.t[0] = t;
+  gmsh::model::getValue(1, tag_, b.t, b.x);
+  gmsh::model::getDerivative(1, tag_, b.t, b.d1);
+  CurvePoint c;
+  c.x = vec(b.x);
+  c.t = t;
+  const Vec3 d = vec(b.d1);
+  c.tangent = d.norm() > 0 ? Vec3(d.normalized()) : Vec3::UnitX();
+  return c;
+}
+
+// Newton on |C(t) - p|^2 with a halving line search, t clamped to the bounds
+// (chains run from t0 to t1, closed curves included, so no wrap is needed).
+bool GmshCurve::newton(const Vec3& p, double& t) const {
+  Buffers& b = buffers();
+  const double span = std::max(t1_ - t0_, 1e-300);
+  for (int it = 0; it < 40; ++it) {
+    b.t[0] = t;
+    gmsh::model::getValue(1, tag_, b.t, b.x);
+    gmsh::model::getDerivative(1, tag_, b.t, b.d1);
+    gmsh::model::getSecondDerivative(1, tag_, b.t, b.d2);
+    const Vec3 r = vec(b.x) - p, d = vec(b.d1), dd = vec(b.d2);
+    const double g = d.dot(r);
+    double h = d.dot(d) + dd.dot(r);
+    if (!(h > 1e-3 * d.dot(d))) h = d.dot(d);
+    if (!(h > 0)) return false;
+    double step = -g / h;
+    const double r2 = r.squaredNorm();
+    bool improved = false;
+    for (int attempt = 0; attempt < 20 && !improved; ++attempt, step *= 0.5) {
+      const double next = std::min(std::max(t + step, t0_), t1_);
+      b.t[0] = next;
+      gmsh::model::getValue(1, tag_, b.t, b.x);
+      if ((vec(b.x) - p).squaredNorm() <= r2 * (1 + 1e-12)) {
+        const bool done = std::abs(next - t) <= 1e-14 * span;
+        t = next;
+        improved = true;
+        if (done) return true;
+      }
+    }
+    if (!improved) return std::abs(g) <= 1e-9 * std::sqrt(d.dot(d)) * std::max(r.norm(), 1e-12);
+  }
+  return false;
+}
+
+CurvePoint GmshCurve::closestPoint(const Vec3& p, const double* hint) const {
+  double t;
+  if (hint) {
+    t = *hint;
+  } else {
+    // Nearest node of the initial chain: a start on the right branch of the curve.
+    std::size_t best = 0;
+    double bestD = std::numeric_limits<double>::max();
+    for (std::size_t i = 0; i < chainX_.size(); ++i)
+      if (const double d = (chainX_[i] - p).squaredNorm(); d < bestD) {
+        bestD = d;
+        best = i;
+      }
+    t = chainT_.empty() ? 0.5 * (t0_ + t1_) : chainT_[best];
+  }
+  const double start = t;
+  if (!newton(p, t)) {
+    Buffers& b = buffers();
+    b.xyz[0] = p.x();
+    b.xyz[1] = p.y();
+    b.xyz[2] = p.z();
+    try {
+      gmsh::model::getClosestPoint(1, tag_, b.xyz, b.closest, b.param);
+      double global = std::min(std::max(b.param[0], t0_), t1_);
+      newton(p, global);
+      if ((evaluate(global).x - p).norm() < (evaluate(t).x - p).norm()) t = global;
+    } catch (const std::string&) {
+      t = start;
+    }
+  }
+  return evaluate(t);
+}
+
+GmshCurveSide::GmshCurveSide(int curveTag, int surfaceTag, int normalSign)
+    : curve_(curveTag), surface_(surfaceTag), sign_(normalSign) {}
+
+Vec3 GmshCurveSide::normalAt(const CurvePoint& p) const {
+  Buffers& b = buffers();
+  b.t[0] = p.t;
+  try {
+    gmsh::model::reparametrizeOnSurface(1, curve_, b.t, surface_, b.uv, 0);
+    gmsh::model::getNormal(surface_, b.uv, b.n);
+    const Vec3 n = vec(b.n);
+    if (n.allFinite() && n.norm() > 0.5) return sign_ * n.normalized();
+  } catch (const std::string&) {
+  }
+  // Degenerate spot (pole on the curve): project the point instead.
+  b.xyz[0] = p.x.x();
+  b.xyz[1] = p.x.y();
+  b.xyz[2] = p.x.z();
+  try {
+    gmsh::model::getParametrization(2, surface_, b.xyz, b.uv);
+    gmsh::model::getNormal(surface_, b.uv, b.n);
+    const Vec3 n = vec(b.n);
+    if (n.allFinite() && n.norm() > 0.5) return sign_ * n.normalized();
+  } catch (const std::string&) {
+  }
+  return Vec3::UnitZ();
+}
+
+}  // namespace remesh6d

@@ -1,0 +1,41 @@
+// A CAD curve behind the core's Curve interface (Newton in t from the hint), and
+// the CurveSide that gives one adjacent patch's normal along it.
+#pragma once
+
+#include "cad/CadModelData.hpp"
+#include "geometry/Surface.hpp"
+#include "remesh/Remesher.hpp"
+
+namespace remesh6d {
+
+class GmshCurve : public Curve {
+ public:
+  explicit GmshCurve(const CadCurve& curve);
+
+  CurvePoint closestPoint(const Vec3& p, const double* hint) const override;
+  CurvePoint evaluate(double t) const override;
+  double firstParameter() const override { return t0_; }
+  double lastParameter() const override { return t1_; }
+  int tag() const { return tag_; }
+
+ private:
+  bool newton(const Vec3& p, double& t) const;
+
+  int tag_;
+  double t0_, t1_;
+  std::vector<double> chainT_;
+  std::vector<Vec3> chainX_;
+};
+
+// The normal of patch `surfaceTag` (times its orientation sign) at a curve point,
+// through the curve's uv image on that patch (reparametrizeOnSurface).
+class GmshCurveSide : public CurveSide {
+ public:
+  GmshCurveSide(int curveTag, int surfaceTag, int normalSign);
+  Vec3 normalAt(const CurvePoint& p) const override;
+
+ private:
+  int curve_, surface_, sign_;
+};
+
+}  // namespace remesh6d

@@ -1,0 +1,286 @@
+#include "cad/GmshSurface.hpp"
+
+#include <gmsh.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+
+namespace remesh6d {
+
+namespace {
+
+// Reused by every query of a thread: the Gmsh API takes and fills std::vector,
+// and a fresh vector per call would allocate in the innermost loop.
+struct Buffers {
+  std::vector<double> uv = std::vector<double>(2);
+  std::vector<double> x, d1, d2, n, xyz = std::vector<double>(3), closest, param;
+};
+Buffers& buffers() {
+  thread_local Buffers b;
+  return b;
+}
+
+Vec3 vec(const std::vector<double>& a, std::size_t i = 0) {
+  return Vec3(a[3 * i], a[3 * i + 1], a[3 * i + 2]);
+}
+
+}  // namespace
+
+GmshSurface::GmshSurface(const CadPatch& patch)
+    : tag_(patch.tag),
+      normalSign_(patch.normalSign),
+      periodicU_(patch.periodicU),
+      periodicV_(patch.periodicV),
+      uvMin_(patch.uvMin),
+      uvMax_(patch.uvMax),
+      cells_(new std::atomic<signed char>[kGrid * kGrid]),
+      counters_(std::make_unique<Counters>()) {
+  for (const auto& n : patch.nodes) {
+    nodeX_.push_back(n.x);
+    nodeUV_.push_back(n.uv);
+    box_.extend(n.x);
+  }
+  for (int i = 0; i < kGrid * kGrid; ++i) cells_[i] = 0;
+
+  // Cells crossed by a boundary curve, and their neighbours, are "near the trim":
+  // the curves are sampled finely through their uv image on this surface.
+  bool mapped = true;
+  std::vector<double> tmin, tmax, ts, uv;
+  for (int curve : patch.curves) {
+    gmsh::model::getParametrizationBounds(1, curve, tmin, tmax);
+    ts.clear();
+    constexpr int kSamples = 512;
+    for (int i = 0; i <= kSamples; ++i) ts.push_back(tmin[0] + (tmax[0] - tmin[0]) * i / kSamples);
+    for (int which = 0; which < 2; ++which) {
+      try {
+        gmsh::model::reparametrizeOnSurface(1, curve, ts, tag_, uv, which);
+      } catch (const std::string&) {
+        if (which == 0) mapped = false;
+        break;
+      }
+      for (std::size_t i = 0; 2 * i + 1 < uv.size(); ++i) {
+        const int c = cellOf(Vec2(uv[2 * i], uv[2 * i + 1]));
+        if (c < 0) continue;
+        const int ci = c % kGrid, cj = c / kGrid;
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            int i2 = ci + di, j2 = cj + dj;
+            if (periodicU_) i2 = (i2 + kGrid) % kGrid;
+            if (periodicV_) j2 = (j2 + kGrid) % kGrid;
+            if (i2 >= 0 && i2 < kGrid && j2 >= 0 && j2 < kGrid) cells_[j2 * kGrid + i2] = 3;
+          }
+      }
+    }
+  }
+  if (!mapped)
+    for (int i = 0; i < kGrid * kGrid; ++i) cells_[i] = 3;
+}
+
+GmshSurface::~GmshSurface() {
+  if (std::getenv("REMESH6D_DEBUG_COUNTERS"))
+    std::fprintf(stderr, "surface %d: %ld queries, %ld Newton failures, %ld isInside calls, %ld trimmed\n",
+                 tag_, counters_->queries.load(), counters_->newtonFailures.load(),
+                 counters_->insideCalls.load(), counters_->trimmed.load());
+}
+
+int GmshSurface::cellOf(const Vec2& uvIn) const {
+  const Vec2 uv = wrap(uvIn);
+  const Vec2 span = uvMax_ - uvMin_;
+  if (!(span.x() > 0) || !(span.y() > 0)) return -1;
+  const double fu = (uv.x() - uvMin_.x()) / span.x(), fv = (uv.y() - uvMin_.y()) / span.y();
+  if (!(fu >= 0 && fu <= 1 && fv >= 0 && fv <= 1)) return -1;
+  const int i = std::min(kGrid - 1, static_cast<int>(fu * kGrid));
+  const int j = std::min(kGrid - 1, static_cast<int>(fv * kGrid));
+  return j * kGrid + i;
+}
+
+Vec2 GmshSurface::wrap(Vec2 uv) const {
+  const Vec2 span = uvMax_ - uvMin_;
+  if (periodicU_ && span.x() > 0)
+    uv.x() = uvMin_.x() + std::fmod(std::fmod(uv.x() - uvMin_.x(), span.x()) + span.x(), span.x());
+  if (periodicV_ && span.y() > 0)
+    uv.y() = uvMin_.y() + std::fmod(std::fmod(uv.y() - uvMin_.y(), span.y()) + span.y(), span.y());
+  return uv;
+}
+
+Vec2 GmshSurface::clamp(Vec2 uv) const {
+  if (!periodicU_) uv.x() = std::min(std::max(uv.x(), uvMin_.x()), uvMax_.x());
+  if (!periodicV_) uv.y() = std::min(std::max(uv.y(), uvMin_.y()), uvMax_.y());
+  return uv;
+}
+
+Vec2 GmshSurface::blendParameters(const Vec2& a, const Vec2& b, double w) const {
+  Vec2 d = b - a;
+  const Vec2 span = uvMax_ - uvMin_;
+  if (periodicU_ && span.x() > 0) d.x() -= span.x() * std::round(d.x() / span.x());
+  if (periodicV_ && span.y() > 0) d.y() -= span.y() * std::round(d.y() / span.y());
+  return a + w * d;
+}
+
+bool GmshSurface::inside(const Vec2& uv) const {
+  const int c = cellOf(uv);
+  if (c < 0) return false;
+  const signed char state = cells_[c].load(std::memory_order_relaxed);
+  if (state == 1) return true;
+  if (state == 2) return false;
+  counters_->insideCalls.fetch_add(1, std::memory_order_relaxed);
+  Buffers& b = buffers();
+  const Vec2 w = wrap(uv);
+  b.uv[0] = w.x();
+  b.uv[1] = w.y();
+  const bool in = gmsh::model::isInside(2, tag_, b.uv) > 0;
+  // Away from the trim curves the whole cell shares the answer: remember it.
+  if (state == 0) cells_[c].store(in ? 1 : 2, std::memory_order_relaxed);
+  return in;
+}
+
+Vec3 GmshSurface::normalAt(const Vec2& uv) const {
+  Buffers& b = buffers();
+  b.uv[0] = uv.x();
+  b.uv[1] = uv.y();
+  gmsh::model::getNormal(tag_, b.uv, b.n);
+  Vec3 n = vec(b.n);
+  if (n.allFinite() && n.norm() > 0.5) return normalSign_ * n.normalized();
+  // Singular point (pole, apex): the normal of a point slightly inside the
+  // parameter box is the limit the patch approaches there.
+  const Vec2 centre = 0.5 * (uvMin_ + uvMax_);
+  for (double eps : {1e-6, 1e-4, 1e-2}) {
+    const Vec2 q = uv + eps * (centre - uv);
+    b.uv[0] = q.x();
+    b.uv[1] = q.y();
+    gmsh::model::getNormal(tag_, b.uv, b.n);
+    n = vec(b.n);
+    if (n.allFinite() && n.norm() > 0.5) return normalSign_ * n.normalized();
+  }
+  return Vec3::UnitZ();
+}
+
+SurfacePoint GmshSurface::evaluate(const Vec2& uv) const {
+  Buffers& b = buffers();
+  b.uv[0] = uv.x();
+  b.uv[1] = uv.y();
+  gmsh::model::getValue(2, tag_, b.uv, b.x);
+  SurfacePoint s;
+  s.x = vec(b.x);
+  s.uv = uv;
+  s.n = normalAt(uv);
+  return s;
+}
+
+// Levenberg-Marquardt on |S(u, v) - p|^2 with the exact Hessian when it is
+// positive definite: quadratic convergence from a good hint, and safe where the
+// parametrization degenerates (Su = 0 at a pole makes the plain Newton system
+// singular; the damping keeps the step finite).
+bool GmshSurface::newton(const Vec3& p, Vec2& uv) const {
+  Buffers& b = buffers();
+  const double tol = 1e-12 * std::max(1.0, box_.diagonal());
+  uv = wrap(clamp(uv));
+  double lambda = 0.0;
+  for (int it = 0; it < 40; ++it) {
+    b.uv[0] = uv.x();
+    b.uv[1] = uv.y();
+    gmsh::model::getValue(2, tag_, b.uv, b.x);
+    gmsh::model::getDerivative(2, tag_, b.uv, b.d1);
+    gmsh::model::getSecondDerivative(2, tag_, b.uv, b.d2);
+    const Vec3 r = vec(b.x) - p;
+    const Vec3 su = vec(b.d1, 0), sv = vec(b.d1, 1);
+    const Vec3 suu = vec(b.d2, 0), svv = vec(b.d2, 1), suv = vec(b.d2, 2);
+    const Vec2 g(su.dot(r), sv.dot(r));
+    Eigen::Matrix2d jtj;
+    jtj << su.dot(su), su.dot(sv), su.dot(sv), sv.dot(sv);
+    Eigen::Matrix2d h = jtj;
+    h(0, 0) += suu.dot(r);
+    h(1, 1) += svv.dot(r);
+    h(0, 1) += suv.dot(r);
+    h(1, 0) += suv.dot(r);
+    if (!(h.determinant() > 1e-14 * jtj.squaredNorm() && h.trace() > 0)) h = jtj;
+    const double scale = std::max(jtj.trace(), 1e-300);
+    const double r2 = r.squaredNorm();
+    bool improved = false;
+    for (int attempt = 0; attempt < 12; ++attempt) {
+      Eigen::Matrix2d m = h;
+      m(0, 0) += lambda * scale;
+      m(1, 1) += lambda * scale;
+      const Vec2 step = -m.ldlt().solve(g);
+      if (!step.allFinite()) {
+        lambda = std::max(1e-6, 10 * lambda);
+        continue;
+      }
+      const Vec2 unwrapped = clamp(uv + step);
+      const double moved = (su * (unwrapped - uv).x() + sv * (unwrapped - uv).y()).norm();
+      // Evaluate inside the bounds: a closed but non-periodic BSpline (a sphere
+      // from Rhino) would extrapolate past them.
+      const Vec2 next = wrap(unwrapped);
+      b.uv[0] = next.x();
+      b.uv[1] = next.y();
+      gmsh::model::getValue(2, tag_, b.uv, b.x);
+      const double nr2 = (vec(b.x) - p).squaredNorm();
+      if (nr2 <= r2 * (1 + 1e-12) + tol * tol) {
+        uv = next;
+        lambda *= 0.1;
+        improved = true;
+        if (moved < tol) return true;
+        break;
+      }
+      lambda = std::max(1e-6, 10 * lambda);
+    }
+    if (!improved) return g.norm() <= 1e-9 * std::sqrt(scale) * std::max(r.norm(), tol);
+    if (g.norm() <= 1e-14 * std::sqrt(scale) * std::max(1.0, box_.diagonal())) return true;
+  }
+  return false;
+}
+
+Vec2 GmshSurface::nearestNodeUV(const Vec3& p) const {
+  std::size_t best = 0;
+  double bestD = std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < nodeX_.size(); ++i) {
+    const double d = (nodeX_[i] - p).squaredNorm();
+    if (d < bestD) {
+      bestD = d;
+      best = i;
+    }
+  }
+  return nodeUV_.empty() ? Vec2(0.5 * (uvMin_ + uvMax_)) : nodeUV_[best];
+}
+
+SurfacePoint GmshSurface::closestPoint(const Vec3& p, const Vec2* hint) const {
+  counters_->queries.fetch_add(1, std::memory_order_relaxed);
+  const Vec2 start = hint ? *hint : nearestNodeUV(p);
+  Vec2 uv = start;
+  bool ok = newton(p, uv);
+  if (!ok) {
+    counters_->newtonFailures.fetch_add(1, std::memory_order_relaxed);
+    // Global OCC projection: right point but zero uv (Gmsh 4.8.4), hence the
+    // inverse mapping; both may fail, the local answer then stands.
+    Buffers& b = buffers();
+    b.xyz[0] = p.x();
+    b.xyz[1] = p.y();
+    b.xyz[2] = p.z();
+    try {
+      gmsh::model::getClosestPoint(2, tag_, b.xyz, b.closest, b.param);
+      gmsh::model::getParametrization(2, tag_, b.closest, b.param);
+      Vec2 global(b.param[0], b.param[1]);
+      // Keep the image of the period next to the hint: continuity of uv.
+      global = blendParameters(start, global, 1.0);
+      if (newton(p, global) || (evaluate(global).x - p).norm() < (evaluate(uv).x - p).norm())
+        uv = global;
+    } catch (const std::string&) {
+    }
+  }
+  // Trimmed faces: a projection past a trim curve or into a hole is pulled back
+  // along the way from the (inside) start to the last point inside the face.
+  if (!inside(uv) && inside(start)) {
+    counters_->trimmed.fetch_add(1, std::memory_order_relaxed);
+    Vec2 in = start, out = blendParameters(start, uv, 1.0);
+    for (int i = 0; i < 12; ++i) {
+      const Vec2 mid = 0.5 * (in + out);
+      (inside(mid) ? in : out) = mid;
+    }
+    uv = wrap(in);
+  }
+  return evaluate(uv);
+}
+
+}  // namespace remesh6d

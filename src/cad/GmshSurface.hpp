@@ -1,0 +1,60 @@
+// A CAD surface patch behind the core's Surface interface: exact closest points
+// by Newton in (u, v) on Gmsh's parametrization, starting from the caller's hint.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <vector>
+
+#include "cad/CadModelData.hpp"
+#include "geometry/Surface.hpp"
+
+namespace remesh6d {
+
+class GmshSurface : public Surface {
+ public:
+  // `patch` gives the tag, the orientation sign, the periodicity and the initial
+  // nodes (used for queries without a hint and for the trimming test).
+  explicit GmshSurface(const CadPatch& patch);
+  ~GmshSurface() override;
+
+  SurfacePoint closestPoint(const Vec3& p, const Vec2* hint) const override;
+  Vec2 blendParameters(const Vec2& a, const Vec2& b, double w) const override;
+  BoundingBox boundingBox() const override { return box_; }
+
+  int tag() const { return tag_; }
+  // The point and oriented normal at given parameters.
+  SurfacePoint evaluate(const Vec2& uv) const;
+  // True when uv lies on the trimmed face (not in a hole, not past a trim curve).
+  bool inside(const Vec2& uv) const;
+
+  // Counters of the slow paths, for the report on per-query costs.
+  struct Counters {
+    std::atomic<long> queries{0}, newtonFailures{0}, insideCalls{0}, trimmed{0};
+  };
+  const Counters& counters() const { return *counters_; }
+
+ private:
+  Vec2 wrap(Vec2 uv) const;  // into the parameter bounds along periodic directions
+  Vec2 clamp(Vec2 uv) const;  // into the bounds along the other directions
+  bool newton(const Vec3& p, Vec2& uv) const;
+  Vec2 nearestNodeUV(const Vec3& p) const;
+  Vec3 normalAt(const Vec2& uv) const;
+  int cellOf(const Vec2& uv) const;
+
+  int tag_;
+  int normalSign_;
+  bool periodicU_, periodicV_;
+  Vec2 uvMin_, uvMax_;
+  BoundingBox box_;
+  std::vector<Vec3> nodeX_;
+  std::vector<Vec2> nodeUV_;
+  // Trimming cache on a uv grid: 0 unknown, 1 inside, 2 outside, 3 near a trim
+  // curve (always asks Gmsh). isInside costs 3-60 us, Newton about 1 us, so the
+  // cache answers away from the boundary and Gmsh decides near it.
+  static constexpr int kGrid = 64;
+  std::unique_ptr<std::atomic<signed char>[]> cells_;
+  std::unique_ptr<Counters> counters_;
+};
+
+}  // namespace remesh6d

@@ -1,0 +1,92 @@
+#include "cli/RunSummary.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <stdexcept>
+
+namespace remesh6d {
+
+bool qualityReached(const QualitySummary& q, const std::vector<double>& minAngles,
+                    double minAngleDeg) {
+  if (q.inverted > 0) return false;
+  const auto good = std::count_if(minAngles.begin(), minAngles.end(),
+                                  [&](double a) { return a >= 0.5 * minAngleDeg; });
+  return minAngles.empty() ||
+         static_cast<double>(good) >= 0.99 * static_cast<double>(minAngles.size());
+}
+
+void printSummary(std::ostream& out, const RunSummary& s) {
+  const QualitySummary& q = s.quality;
+  out << std::fixed;
+  out << "Info    : remesh6d " << s.input << " -> " << s.output << "\n";
+  out << "Info    : L = " << std::setprecision(6) << s.options.targetLength
+      << " (6D), s = " << s.options.anisotropy << ", h = " << s.options.scale
+      << ", theta_min = " << std::setprecision(1) << s.options.minAngleDeg << " deg\n";
+  out << "Info    : " << s.initialTriangles << " initial triangles -> " << q.triangles
+      << " triangles, " << q.vertices << " vertices\n";
+  out << std::setprecision(2) << "Info    : smallest 6D angle " << q.minAngleDeg << " deg, mean "
+      << q.meanMinAngleDeg << " deg";
+  if (q.inverted >= 0) out << ", " << q.inverted << " inverted";
+  out << "\n";
+  out << std::setprecision(3) << "Info    : 6D edge length / L: min " << q.lengthMin << ", 5% "
+      << q.lengthP05 << ", median " << q.lengthMedian << ", 95% " << q.lengthP95 << ", max "
+      << q.lengthMax << "; " << std::setprecision(1) << 100.0 * q.lengthFractionInRange
+      << "% in [0.5, 1.5]\n";
+  out << "Info    : " << s.stats.flips << " flips, " << s.stats.splits << " splits, "
+      << s.stats.collapses << " collapses, " << s.stats.moves << " moves";
+  if (s.stats.flipGuardHits > 0) out << ", flip guard hit " << s.stats.flipGuardHits << " times";
+  if (s.stats.splitGuardHits > 0) out << ", split guard hit " << s.stats.splitGuardHits << " times";
+  out << "\n";
+  out << "Info    : time";
+  double total = 0.0;
+  for (const auto& [name, t] : s.phaseSeconds) {
+    out << " " << name << " " << std::setprecision(3) << t << " s,";
+    total += t;
+  }
+  out << " total " << total << " s\n";
+  for (const std::string& d : s.degraded)
+    out << "Warning : " << d << ": below the quality asked\n";
+  out.unsetf(std::ios::floatfield);
+}
+
+void writeJsonReport(const std::string& path, const RunSummary& s) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw std::runtime_error(path + ": cannot write the report");
+    const QualitySummary& q = s.quality;
+    f << std::setprecision(10);
+    f << "{\n  \"input\": \"" << s.input << "\",\n  \"output\": \"" << s.output << "\",\n";
+    f << "  \"options\": {\"L\": " << s.options.targetLength << ", \"s\": "
+      << s.options.anisotropy << ", \"h\": " << s.options.scale
+      << ", \"theta_min\": " << s.options.minAngleDeg << ", \"I\": " << s.options.outerIterations
+      << ", \"J\": " << s.options.collapseIterations << ", \"K\": " << s.options.smoothIterations
+      << ", \"inversion_angle\": " << s.options.inversionAngleDeg << "},\n";
+    f << "  \"initial_triangles\": " << s.initialTriangles << ",\n";
+    f << "  \"triangles\": " << q.triangles << ",\n  \"vertices\": " << q.vertices << ",\n";
+    f << "  \"min_6d_angle\": " << q.minAngleDeg << ",\n  \"mean_min_6d_angle\": "
+      << q.meanMinAngleDeg << ",\n  \"inverted\": " << q.inverted << ",\n";
+    f << "  \"edge_length_over_L\": {\"min\": " << q.lengthMin << ", \"p05\": " << q.lengthP05
+      << ", \"median\": " << q.lengthMedian << ", \"p95\": " << q.lengthP95
+      << ", \"max\": " << q.lengthMax << ", \"fraction_in_0.5_1.5\": "
+      << q.lengthFractionInRange << "},\n";
+    f << "  \"operations\": {\"flips\": " << s.stats.flips << ", \"splits\": " << s.stats.splits
+      << ", \"collapses\": " << s.stats.collapses << ", \"moves\": " << s.stats.moves
+      << ", \"flip_guard_hits\": " << s.stats.flipGuardHits
+      << ", \"split_guard_hits\": " << s.stats.splitGuardHits << "},\n";
+    f << "  \"seconds\": {";
+    for (std::size_t i = 0; i < s.phaseSeconds.size(); ++i)
+      f << (i ? ", " : "") << "\"" << s.phaseSeconds[i].first
+        << "\": " << s.phaseSeconds[i].second;
+    f << "},\n  \"quality_reached\": " << (s.qualityReached ? "true" : "false") << "\n}\n";
+    if (!f) throw std::runtime_error(path + ": cannot write the report");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot write the report");
+  }
+}
+
+}  // namespace remesh6d

@@ -1,0 +1,36 @@
+// What a run reports: the terminal summary and the JSON report.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "remesh/RemeshOptions.hpp"
+#include "remesh/RemeshStats.hpp"
+#include "report/MeshQuality.hpp"
+
+namespace remesh6d {
+
+struct RunSummary {
+  std::string input;
+  std::string output;
+  RemeshOptions options;
+  QualitySummary quality;
+  RemeshStats stats;
+  long initialTriangles = 0;
+  std::vector<std::pair<std::string, double>> phaseSeconds;  // in run order
+  bool qualityReached = true;
+  std::vector<std::string> degraded;  // patches (or surfaces) below the quality asked
+};
+
+void printSummary(std::ostream& out, const RunSummary& s);
+// Writes the JSON report to `path` (temporary file + rename). Throws on failure.
+void writeJsonReport(const std::string& path, const RunSummary& s);
+
+// The quality asked: no inverted face, and at least 99% of triangles with their
+// smallest 6D angle >= theta_min / 2.
+bool qualityReached(const QualitySummary& q, const std::vector<double>& minAngles,
+                    double minAngleDeg);
+
+}  // namespace remesh6d

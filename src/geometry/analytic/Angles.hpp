@@ -1,0 +1,23 @@
+// Angle helpers shared by the periodic analytic patches.
+#pragma once
+
+#include <cmath>
+
+namespace remesh6d {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+
+// Representative of `a` in (-pi, pi].
+inline double wrapAngle(double a) {
+  a = std::remainder(a, kTwoPi);
+  return a <= -kPi ? a + kTwoPi : a;
+}
+
+// Fraction w of the way from angle a to angle b along the shorter arc, so that a
+// blend across the seam does not sweep the whole circle.
+inline double blendAngle(double a, double b, double w) {
+  return a + w * wrapAngle(b - a);
+}
+
+}  // namespace remesh6d
