@@ -73,6 +73,7 @@ void PatchRemesher::flipEdges() {
         touchedFaces_.push_back(TriMesh::face(h));
         touchedFaces_.push_back(TriMesh::face(mesh_.opposite(h)));
       }
+      for (const Index v : {x, y, c, d}) markDirty(v);
       pushEdge(x, c);
       pushEdge(c, y);
       pushEdge(y, d);
@@ -84,8 +85,19 @@ void PatchRemesher::flipEdges() {
   stats_.flips += static_cast<std::int64_t>(flips);
 }
 
+void PatchRemesher::flipAllEdges() {
+  for (Index h = 0; h < 3 * mesh_.faceSlots(); ++h) {
+    if (!mesh_.faceAlive(TriMesh::face(h)) || mesh_.isLockedEdge(h)) continue;
+    if (mesh_.opposite(h) < h) continue;  // each edge once
+    pushEdge(mesh_.from(h), mesh_.to(h));
+  }
+  flipEdges();
+}
+
 void PatchRemesher::pushLinkEdges(Index v) {
+  markDirty(v);
   mesh_.forEachOutgoing(v, [&](Index h) {
+    markDirty(mesh_.to(h));
     const Index n = TriMesh::next(h);
     pushEdge(mesh_.from(n), mesh_.to(n));
   });

@@ -28,6 +28,7 @@ class PatchRemesher {
 
   // Lawson-like flips of Fig. 5 on the edges pushed by pushEdge / pushLinkEdges.
   void flipEdges();
+  void flipAllEdges();  // FLIPEDGES with every unlocked edge on the stack
 
   // ---- quality and geometry predicates (LocalOperations.cpp) -----------------
   // Section 4.1: the face normal and the surface normal at the closest point of
@@ -76,6 +77,13 @@ class PatchRemesher {
   std::vector<Index> touchedFaces_;  // faces changed by flips (SAMPLING's "update Q")
   bool recordTouched_ = false;
   std::vector<Index> ring_;  // scratch: a vertex's outgoing half-edges
+  // Vertices whose neighbourhood changed since they were last smoothed: smoothing
+  // an unchanged neighbourhood again would reject the same move, so it is skipped.
+  std::vector<std::uint8_t> dirty_;
+  void markDirty(Index v) {
+    if (static_cast<std::size_t>(v) >= dirty_.size()) dirty_.resize(2 * v + 16, 1);
+    dirty_[v] = 1;
+  }
   RemeshStats stats_;
 };
 

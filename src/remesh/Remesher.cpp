@@ -13,14 +13,23 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 }
 }  // namespace
 
-RemeshStats remeshPatch(TriMesh& mesh, const Surface& surface, const RemeshOptions& options) {
+namespace {
+void validate(const RemeshOptions& options) {
   if (!(options.targetLength > 0.0)) throw std::invalid_argument("target length must be > 0");
   if (!(options.anisotropy >= 0.0)) throw std::invalid_argument("anisotropy must be >= 0");
   if (!(options.minAngleDeg > 0.0 && options.minAngleDeg < 60.0))
     throw std::invalid_argument("minimum angle must be in (0, 60) degrees");
+}
+}  // namespace
+
+RemeshStats remeshPatch(TriMesh& mesh, const Surface& surface, const RemeshOptions& options) {
+  validate(options);
 
   PatchRemesher remesher(mesh, surface, options);
   auto start = std::chrono::steady_clock::now();
+  // A crude start may hold inverted faces; flipping first lets SAMPLING split
+  // edges of a better approximation.
+  remesher.flipAllEdges();
   remesher.sampling();
   const double sampling = secondsSince(start);
   start = std::chrono::steady_clock::now();
@@ -30,6 +39,12 @@ RemeshStats remeshPatch(TriMesh& mesh, const Surface& surface, const RemeshOptio
   stats.optimizingSeconds = secondsSince(start);
   mesh.compact();
   return stats;
+}
+
+RemeshStats flipAllEdges(TriMesh& mesh, const Surface& surface, const RemeshOptions& options) {
+  PatchRemesher remesher(mesh, surface, options);
+  remesher.flipAllEdges();
+  return remesher.stats();
 }
 
 }  // namespace remesh6d

@@ -16,6 +16,9 @@ namespace remesh6d {
 // split or flipped. Vertices must carry their surface normal and parameters.
 RemeshStats remeshPatch(TriMesh& mesh, const Surface& surface, const RemeshOptions& options);
 
+// FLIPEDGES (Fig. 5) alone, with every unlocked edge of the mesh on its stack.
+RemeshStats flipAllEdges(TriMesh& mesh, const Surface& surface, const RemeshOptions& options);
+
 // One node of a feature curve: its position and curve parameter.
 struct CurveNode {
   Vec3 x;

@@ -11,8 +11,13 @@
 namespace remesh6d {
 
 void PatchRemesher::smoothAllVertices() {
-  for (Index v = 0; v < mesh_.vertexSlots(); ++v)
-    if (mesh_.vertexAlive(v) && !mesh_.isLocked(v) && !mesh_.isBoundaryVertex(v)) smoothVertex(v);
+  dirty_.resize(static_cast<std::size_t>(mesh_.vertexSlots()), 1);
+  for (Index v = 0; v < mesh_.vertexSlots(); ++v) {
+    if (!dirty_[v] || !mesh_.vertexAlive(v) || mesh_.isLocked(v) || mesh_.isBoundaryVertex(v))
+      continue;
+    dirty_[v] = 0;
+    smoothVertex(v);
+  }
 }
 
 bool PatchRemesher::smoothVertex(Index v) {
