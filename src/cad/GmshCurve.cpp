@@ -115,25 +115,28 @@ GmshCurveSide::GmshCurveSide(int curveTag, int surfaceTag, int normalSign)
 
 Vec3 GmshCurveSide::normalAt(const CurvePoint& p) const {
   Buffers& b = buffers();
-  b.t[0] = p.t;
-  try {
-    gmsh::model::reparametrizeOnSurface(1, curve_, b.t, surface_, b.uv, 0);
-    gmsh::model::getNormal(surface_, b.uv, b.n);
-    const Vec3 n = vec(b.n);
-    if (n.allFinite() && n.norm() > 0.5) return sign_ * n.normalized();
-  } catch (const std::string&) {
-  }
-  // Degenerate spot (pole on the curve): project the point instead.
-  b.xyz[0] = p.x.x();
-  b.xyz[1] = p.x.y();
-  b.xyz[2] = p.x.z();
-  try {
-    gmsh::model::getParametrization(2, surface_, b.xyz, b.uv);
-    gmsh::model::getNormal(surface_, b.uv, b.n);
-    const Vec3 n = vec(b.n);
-    if (n.allFinite() && n.norm() > 0.5) return sign_ * n.normalized();
-  } catch (const std::string&) {
-  }
+  auto normalAtT = [&](double t, Vec3& n) {
+    b.t[0] = t;
+    try {
+      gmsh::model::reparametrizeOnSurface(1, curve_, b.t, surface_, b.uv, 0);
+      gmsh::model::getNormal(surface_, b.uv, b.n);
+    } catch (const std::string&) {
+      return false;
+    }
+    n = Vec3(b.n[0], b.n[1], b.n[2]);
+    return n.allFinite() && n.norm() > 0.5;
+  };
+  Vec3 n;
+  if (normalAtT(p.t, n)) return sign_ * n.normalized();
+  // A singular point of the surface on the curve (a sphere's pole at the end of
+  // a meridian, a cone's apex): the limit of the normal along the curve. A wrong
+  // constant here would make the edge at the pole 6D-long however short it is,
+  // and the curve stage would split it forever.
+  std::vector<double> tmin, tmax;
+  gmsh::model::getParametrizationBounds(1, curve_, tmin, tmax);
+  const double mid = 0.5 * (tmin[0] + tmax[0]);
+  for (double eps : {1e-7, 1e-5, 1e-3, 1e-1})
+    if (normalAtT(p.t + eps * (mid - p.t), n)) return sign_ * n.normalized();
   return Vec3::UnitZ();
 }
 

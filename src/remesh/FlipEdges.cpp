@@ -42,7 +42,8 @@ void PatchRemesher::flipEdges() {
       const Index c = mesh_.from(TriMesh::prev(h));
       const Index d = mesh_.from(TriMesh::prev(mesh_.opposite(h)));
 
-      const bool conditionA = isInverted(x, y, c) || isInverted(y, x, d);
+      const Index f = TriMesh::face(h), g = TriMesh::face(mesh_.opposite(h));
+      const bool conditionA = isFaceInverted(f) || isFaceInverted(g);
       bool conditionB = false;
       if (!conditionA) {
         const double before = std::min(minAngle(x, y, c), minAngle(y, x, d));
@@ -54,6 +55,7 @@ void PatchRemesher::flipEdges() {
       }
       if (!conditionA && !conditionB) continue;
 
+      // The flip keeps the face slots: f becomes cdb and g becomes dca.
       const bool flippable = mesh_.canFlip(h) && !isInverted(c, d, y) && !isInverted(d, c, x);
       if (!flippable) {
         deferred_.emplace_back(a, b);
@@ -67,11 +69,13 @@ void PatchRemesher::flipEdges() {
         return;
       }
       mesh_.flip(h);
+      rememberFace(f, false);
+      rememberFace(g, false);
       ++flips;
       ++count;
       if (recordTouched_) {
-        touchedFaces_.push_back(TriMesh::face(h));
-        touchedFaces_.push_back(TriMesh::face(mesh_.opposite(h)));
+        touchedFaces_.push_back(f);
+        touchedFaces_.push_back(g);
       }
       for (const Index v : {x, y, c, d}) markDirty(v);
       pushEdge(x, c);

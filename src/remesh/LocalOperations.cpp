@@ -36,6 +36,15 @@ bool PatchRemesher::isInverted(Index a, Index b, Index c) const {
   return isInvertedAt(va.x, va.uv, vb.x, vb.uv, vc.x, vc.uv);
 }
 
+bool PatchRemesher::isFaceInverted(Index f) {
+  if (static_cast<std::size_t>(f) < faceInverted_.size() && faceInverted_[f] != 0)
+    return faceInverted_[f] == 2;
+  const auto t = mesh_.faceVertices(f);
+  const bool inverted = isInverted(t[0], t[1], t[2]);
+  rememberFace(f, inverted);
+  return inverted;
+}
+
 double PatchRemesher::minAngle(Index a, Index b, Index c) const {
   return metric_.minAngle(mesh_.position(a), mesh_.normal(a), mesh_.position(b), mesh_.normal(b),
                           mesh_.position(c), mesh_.normal(c));
@@ -69,11 +78,10 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   // first usually makes it possible later.
   const Index g = mesh_.opposite(h);
   for (const Index e : {h, g}) {
-    if (e == TriMesh::kInvalid) continue;
+    if (e == TriMesh::kInvalid || isFaceInverted(TriMesh::face(e))) continue;
     const auto& p = mesh_.vertex(mesh_.from(e));
     const auto& r = mesh_.vertex(mesh_.to(e));
     const auto& c = mesh_.vertex(mesh_.from(TriMesh::prev(e)));
-    if (isInvertedAt(p.x, p.uv, r.x, r.uv, c.x, c.uv)) continue;
     if (isInvertedAt(p.x, p.uv, q.x, q.uv, c.x, c.uv) ||
         isInvertedAt(q.x, q.uv, r.x, r.uv, c.x, c.uv))
       return TriMesh::kInvalid;
@@ -81,6 +89,7 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   const Index v = mesh_.split(h, TriMesh::makeVertex(q.x, q.n, q.uv));
   if (v == TriMesh::kInvalid) return v;
   ++stats_.splits;
+  forgetFacesAround(v);
   pushLinkEdges(v);
   flipEdges();
   return v;
@@ -112,6 +121,7 @@ bool PatchRemesher::collapseOnto(Index h, double maxLength) {
   }
   if (mesh_.collapse(h) == TriMesh::kInvalid) return false;
   ++stats_.collapses;
+  forgetFacesAround(b);
   pushLinkEdges(b);
   flipEdges();
   return true;

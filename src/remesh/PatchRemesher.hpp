@@ -34,6 +34,8 @@ class PatchRemesher {
   // Section 4.1: the face normal and the surface normal at the closest point of
   // the centroid are more than the threshold apart (degenerate faces count too).
   bool isInverted(Index a, Index b, Index c) const;
+  // isInverted for an existing face, cached until the face changes.
+  bool isFaceInverted(Index f);
   bool isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
                     const Vec3& pc, const Vec2& uvc) const;
   double minAngle(Index a, Index b, Index c) const;
@@ -80,6 +82,20 @@ class PatchRemesher {
   // Vertices whose neighbourhood changed since they were last smoothed: smoothing
   // an unchanged neighbourhood again would reject the same move, so it is skipped.
   std::vector<std::uint8_t> dirty_;
+  // Inverted-face test per face slot: 0 unknown, 1 not inverted, 2 inverted.
+  // Flips, splits, collapses and moves forget the faces they change.
+  std::vector<std::uint8_t> faceInverted_;
+  void forgetFace(Index f) {
+    if (static_cast<std::size_t>(f) < faceInverted_.size()) faceInverted_[f] = 0;
+  }
+  void rememberFace(Index f, bool inverted) {
+    if (static_cast<std::size_t>(f) >= faceInverted_.size())
+      faceInverted_.resize(2 * static_cast<std::size_t>(f) + 16, 0);
+    faceInverted_[f] = inverted ? 2 : 1;
+  }
+  void forgetFacesAround(Index v) {
+    mesh_.forEachOutgoing(v, [&](Index h) { forgetFace(TriMesh::face(h)); });
+  }
   void markDirty(Index v) {
     if (static_cast<std::size_t>(v) >= dirty_.size()) dirty_.resize(2 * v + 16, 1);
     dirty_[v] = 1;

@@ -27,9 +27,6 @@ RemeshStats remeshPatch(TriMesh& mesh, const Surface& surface, const RemeshOptio
 
   PatchRemesher remesher(mesh, surface, options);
   auto start = std::chrono::steady_clock::now();
-  // A crude start may hold inverted faces; flipping first lets SAMPLING split
-  // edges of a better approximation.
-  remesher.flipAllEdges();
   remesher.sampling();
   const double sampling = secondsSince(start);
   start = std::chrono::steady_clock::now();
@@ -43,7 +40,7 @@ RemeshStats remeshPatch(TriMesh& mesh, const Surface& surface, const RemeshOptio
 
 RemeshStats flipAllEdges(TriMesh& mesh, const Surface& surface, const RemeshOptions& options) {
   PatchRemesher remesher(mesh, surface, options);
-  remesher.flipAllEdges();
+  if (!getenv("R6NOFLIP")) remesher.flipAllEdges();
   return remesher.stats();
 }
 

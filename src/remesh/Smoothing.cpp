@@ -59,6 +59,7 @@ bool PatchRemesher::smoothVertex(Index v) {
 
   mesh_.move(v, q.x, q.n, q.uv);
   ++stats_.moves;
+  forgetFacesAround(v);
   pushLinkEdges(v);
   flipEdges();
   return true;
