@@ -23,6 +23,19 @@ Vec3 vec(const std::vector<double>& a) { return Vec3(a[0], a[1], a[2]); }
 
 }  // namespace
 
+// At a pole OCC may return a finite but meaningless normal (on sphere_rhino.igs
+// (0, -0.45, 0.89) at the north pole): the parametrization's degeneracy is the
+// reliable test.
+bool isSingular(const std::vector<double>& d1) {
+  const Vec3 su(d1[0], d1[1], d1[2]), sv(d1[3], d1[4], d1[5]);
+  const double scale = std::max(su.squaredNorm(), sv.squaredNorm());
+  return !(su.cross(sv).norm() > 1e-8 * scale) || !(scale > 0);
+}
+
+namespace {
+
+}  // namespace
+
 GmshCurve::GmshCurve(const CadCurve& curve) : tag_(curve.tag), chainT_(curve.t), chainX_(curve.x) {
   std::vector<double> tmin, tmax;
   gmsh::model::getParametrizationBounds(1, tag_, tmin, tmax);
@@ -120,11 +133,12 @@ Vec3 GmshCurveSide::normalAt(const CurvePoint& p) const {
     try {
       gmsh::model::reparametrizeOnSurface(1, curve_, b.t, surface_, b.uv, 0);
       gmsh::model::getNormal(surface_, b.uv, b.n);
+      gmsh::model::getDerivative(2, surface_, b.uv, b.d1);
     } catch (const std::string&) {
       return false;
     }
     n = Vec3(b.n[0], b.n[1], b.n[2]);
-    return n.allFinite() && n.norm() > 0.5;
+    return n.allFinite() && n.norm() > 0.5 && !isSingular(b.d1);
   };
   Vec3 n;
   if (normalAtT(p.t, n)) return sign_ * n.normalized();

@@ -2,11 +2,17 @@
 // the CurveSide that gives one adjacent patch's normal along it.
 #pragma once
 
+#include <vector>
+
 #include "cad/CadModelData.hpp"
 #include "geometry/Surface.hpp"
 #include "remesh/Remesher.hpp"
 
 namespace remesh6d {
+
+// True when the surface derivatives [Su, Sv] (6 numbers, Gmsh's layout) are
+// degenerate: a pole or an apex, where getNormal cannot be trusted.
+bool isSingular(const std::vector<double>& d1);
 
 class GmshCurve : public Curve {
  public:

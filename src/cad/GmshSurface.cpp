@@ -1,5 +1,7 @@
 #include "cad/GmshSurface.hpp"
 
+#include "cad/GmshCurve.hpp"
+
 #include <gmsh.h>
 
 #include <cmath>
@@ -141,8 +143,9 @@ Vec3 GmshSurface::normalAt(const Vec2& uv) const {
   b.uv[0] = uv.x();
   b.uv[1] = uv.y();
   gmsh::model::getNormal(tag_, b.uv, b.n);
+  gmsh::model::getDerivative(2, tag_, b.uv, b.d1);
   Vec3 n = vec(b.n);
-  if (n.allFinite() && n.norm() > 0.5) return normalSign_ * n.normalized();
+  if (n.allFinite() && n.norm() > 0.5 && !isSingular(b.d1)) return normalSign_ * n.normalized();
   // Singular point (pole, apex): the normal of a point slightly inside the
   // parameter box is the limit the patch approaches there.
   const Vec2 centre = 0.5 * (uvMin_ + uvMax_);
@@ -151,8 +154,9 @@ Vec3 GmshSurface::normalAt(const Vec2& uv) const {
     b.uv[0] = q.x();
     b.uv[1] = q.y();
     gmsh::model::getNormal(tag_, b.uv, b.n);
+    gmsh::model::getDerivative(2, tag_, b.uv, b.d1);
     n = vec(b.n);
-    if (n.allFinite() && n.norm() > 0.5) return normalSign_ * n.normalized();
+    if (n.allFinite() && n.norm() > 0.5 && !isSingular(b.d1)) return normalSign_ * n.normalized();
   }
   return Vec3::UnitZ();
 }

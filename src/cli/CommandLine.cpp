@@ -62,53 +62,77 @@ std::string format(double x) {
 const std::vector<OptionSpec>& options() {
   static const RemeshOptions d;
   static const std::vector<OptionSpec> table = {
-      {{"-o", "--output"}, "FILE",
+      {{"-o", "--output"},
+       "FILE",
        "output mesh; the format follows the extension (.msh 4.1, .stl, .vtk, .mesh, ...)",
-       "<input name>.msh", [](CommandLine& c, const std::string& v) { c.output = v; }},
-      {{"--surface"}, "NAME", "remesh an analytic surface: f1, f2, f3, f4, sphere or torus", "",
+       "<input name>.msh",
+       [](CommandLine& c, const std::string& v) { c.output = v; }},
+      {{"--surface"},
+       "NAME",
+       "remesh an analytic surface: f1, f2, f3, f4, sphere or torus",
+       "",
        [](CommandLine& c, const std::string& v) {
          (void)makeAnalyticModel(v);  // validates the name
          c.surface = v;
        }},
-      {{"--size"}, "L", "target 6D edge length, absolute (default: from --target-triangles)", "",
+      {{"--size"},
+       "L",
+       "target 6D edge length, absolute (default: from --target-triangles)",
+       "",
        [](CommandLine& c, const std::string& v) { c.size = positive("--size", v); }},
-      {{"--relative-size"}, "R", "target 6D edge length as a fraction of the model's diagonal",
-       "", [](CommandLine& c, const std::string& v) {
+      {{"--relative-size"},
+       "R",
+       "target 6D edge length as a fraction of the model's diagonal",
+       "",
+       [](CommandLine& c, const std::string& v) {
          c.relativeSize = positive("--relative-size", v);
        }},
-      {{"--target-triangles"}, "N",
-       "choose L so that about N triangles come out (N = A6 / (sqrt(3)/4 L^2))", "20000",
+      {{"--target-triangles"},
+       "N",
+       "choose L so that about N triangles come out (N = A6 / (sqrt(3)/4 L^2))",
+       "20000",
        [](CommandLine& c, const std::string& v) {
          c.targetTriangles = integer("--target-triangles", v, 1);
        }},
-      {{"-s", "--anisotropy"}, "S", "anisotropy s >= 0 of the embedding (0: isotropic)",
+      {{"-s", "--anisotropy"},
+       "S",
+       "anisotropy s >= 0 of the embedding (0: isotropic)",
        format(d.anisotropy),
        [](CommandLine& c, const std::string& v) {
          c.remesh.anisotropy = nonNegative("--anisotropy", v);
        }},
-      {{"--min-angle"}, "DEG", "theta_min (degrees, in (0, 60)); theta_max = 180 - 2 theta_min",
+      {{"--min-angle"},
+       "DEG",
+       "theta_min (degrees, in (0, 60)); theta_max = 180 - 2 theta_min",
        format(d.minAngleDeg),
        [](CommandLine& c, const std::string& v) {
          const double x = number("--min-angle", v);
          if (!(x > 0.0 && x < 60.0)) bad("--min-angle", "an angle in (0, 60) degrees", v);
          c.remesh.minAngleDeg = x;
        }},
-      {{"-I", "--outer-iterations"}, "N", "I of OPTIMIZING (Fig. 8)",
+      {{"-I", "--outer-iterations"},
+       "N",
+       "I of OPTIMIZING (Fig. 8)",
        std::to_string(d.outerIterations),
        [](CommandLine& c, const std::string& v) {
          c.remesh.outerIterations = static_cast<int>(integer("--outer-iterations", v, 0));
        }},
-      {{"-J", "--collapse-iterations"}, "N", "J of OPTIMIZING (Fig. 8)",
+      {{"-J", "--collapse-iterations"},
+       "N",
+       "J of OPTIMIZING (Fig. 8)",
        std::to_string(d.collapseIterations),
        [](CommandLine& c, const std::string& v) {
          c.remesh.collapseIterations = static_cast<int>(integer("--collapse-iterations", v, 0));
        }},
-      {{"-K", "--smooth-iterations"}, "N", "K of OPTIMIZING (Fig. 8)",
+      {{"-K", "--smooth-iterations"},
+       "N",
+       "K of OPTIMIZING (Fig. 8)",
        std::to_string(d.smoothIterations),
        [](CommandLine& c, const std::string& v) {
          c.remesh.smoothIterations = static_cast<int>(integer("--smooth-iterations", v, 0));
        }},
-      {{"--inversion-angle"}, "DEG",
+      {{"--inversion-angle"},
+       "DEG",
        "a face is inverted when its normal is more than DEG from the surface normal",
        format(d.inversionAngleDeg),
        [](CommandLine& c, const std::string& v) {
@@ -116,39 +140,70 @@ const std::vector<OptionSpec>& options() {
          if (!(x > 0.0 && x <= 180.0)) bad("--inversion-angle", "an angle in (0, 180]", v);
          c.remesh.inversionAngleDeg = x;
        }},
-      {{"--relaxation"}, "W", "smoothing step towards the barycentre, in (0, 1]",
+      {{"--relaxation"},
+       "W",
+       "smoothing step towards the barycentre, in (0, 1]",
        format(d.relaxation),
        [](CommandLine& c, const std::string& v) {
          const double x = number("--relaxation", v);
          if (!(x > 0.0 && x <= 1.0)) bad("--relaxation", "a number in (0, 1]", v);
          c.remesh.relaxation = x;
        }},
-      {{"--initial"}, "KIND", "analytic initial mesh: auto, marching, grid or octahedron", "auto",
+      {{"--initial"},
+       "KIND",
+       "analytic initial mesh: auto, marching, grid or octahedron",
+       "auto",
        [](CommandLine& c, const std::string& v) { c.initial = parseInitialMeshKind(v); }},
-      {{"--initial-resolution"}, "N",
-       "analytic initial mesh: grid cells per axis (auto: 10 marching, 64 grid)", "auto",
+      {{"--initial-resolution"},
+       "N",
+       "analytic initial mesh: grid cells per axis (auto: 10 marching, 64 grid)",
+       "auto",
        [](CommandLine& c, const std::string& v) {
          c.initialResolution = static_cast<int>(integer("--initial-resolution", v, 1));
        }},
-      {{"--initial-size"}, "H", "CAD: element size of Gmsh's initial mesh", "diagonal / 20",
+      {{"--initial-size"},
+       "H",
+       "CAD: element size of Gmsh's initial mesh",
+       "diagonal / 20",
        [](CommandLine& c, const std::string& v) { c.initialSize = positive("--initial-size", v); }},
-      {{"--threads"}, "N", "threads for the patch stage", "all cores",
+      {{"--threads"},
+       "N",
+       "threads for the patch stage",
+       "all cores",
        [](CommandLine& c, const std::string& v) {
          c.threads = static_cast<int>(integer("--threads", v, 1));
        }},
-      {{"--volume"}, "", "CAD: also mesh every closed volume with tetrahedra (Gmsh)", "off",
+      {{"--volume"},
+       "",
+       "CAD: also mesh every closed volume with tetrahedra (Gmsh)",
+       "off",
        [](CommandLine& c, const std::string&) { c.volume = true; }},
-      {{"--no-heal"}, "", "CAD: do not fix degenerated/small edges and faces (OCC)", "heal",
+      {{"--no-heal"},
+       "",
+       "CAD: do not fix degenerated/small edges and faces (OCC)",
+       "heal",
        [](CommandLine& c, const std::string&) { c.heal = false; }},
-      {{"--no-sew"}, "", "CAD: do not sew faces (IGES faces then stay apart)", "sew",
+      {{"--no-sew"},
+       "",
+       "CAD: do not sew faces (IGES faces then stay apart)",
+       "sew",
        [](CommandLine& c, const std::string&) { c.sew = false; }},
-      {{"--report"}, "FILE", "write the run's figures as JSON", "",
+      {{"--report"},
+       "FILE",
+       "write the run's figures as JSON",
+       "",
        [](CommandLine& c, const std::string& v) { c.report = v; }},
-      {{"-v", "--verbosity"}, "N", "0 silent, 1 summary, 2 progress per stage, 3 per pass",
-       "1", [](CommandLine& c, const std::string& v) {
+      {{"-v", "--verbosity"},
+       "N",
+       "0 silent, 1 summary, 2 progress per stage, 3 per pass",
+       "1",
+       [](CommandLine& c, const std::string& v) {
          c.verbosity = static_cast<int>(integer("--verbosity", v, 0));
        }},
-      {{"-h", "--help"}, "", "print this help", "",
+      {{"-h", "--help"},
+       "",
+       "print this help",
+       "",
        [](CommandLine& c, const std::string&) { c.help = true; }},
   };
   return table;
@@ -162,8 +217,8 @@ CommandLine parseCommandLine(int argc, char** argv) {
     const std::string arg = argv[i];
     if (arg == "-setnumber") {  // Gmsh's own spelling, passed to Gmsh as is
       if (i + 2 >= argc) throw std::invalid_argument("-setnumber: expected a name and a value");
-      c.gmshNumbers.emplace_back(argv[i + 1], number("-setnumber " + std::string(argv[i + 1]),
-                                                     argv[i + 2]));
+      c.gmshNumbers.emplace_back(argv[i + 1],
+                                 number("-setnumber " + std::string(argv[i + 1]), argv[i + 2]));
       i += 2;
       continue;
     }
@@ -188,8 +243,8 @@ CommandLine parseCommandLine(int argc, char** argv) {
       continue;
     }
     if (!c.input.empty())
-      throw std::invalid_argument(arg + ": only one input file is accepted (already '" +
-                                  c.input + "')");
+      throw std::invalid_argument(arg + ": only one input file is accepted (already '" + c.input +
+                                  "')");
     c.input = arg;
   }
   if (c.help) return c;

@@ -10,22 +10,22 @@
 namespace remesh6d {
 
 struct CommandLine {
-  std::string input;    // a CAD file (STEP, IGES, BREP, .geo), or empty with --surface
-  std::string surface;  // an analytic surface: f1, f2, f3, f4, sphere, torus
-  std::string output;   // -o; default: <input stem>.msh or <surface>.msh
-  std::string report;   // --report out.json
-  double size = 0.0;              // --size L (6D, absolute)
-  double relativeSize = 0.0;      // --relative-size r: L = r * model diagonal
-  long targetTriangles = 0;       // --target-triangles N
-  RemeshOptions remesh;           // s, theta_min, I, J, K, inversion, relaxation
+  std::string input;          // a CAD file (STEP, IGES, BREP, .geo), or empty with --surface
+  std::string surface;        // an analytic surface: f1, f2, f3, f4, sphere, torus
+  std::string output;         // -o; default: <input stem>.msh or <surface>.msh
+  std::string report;         // --report out.json
+  double size = 0.0;          // --size L (6D, absolute)
+  double relativeSize = 0.0;  // --relative-size r: L = r * model diagonal
+  long targetTriangles = 0;   // --target-triangles N
+  RemeshOptions remesh;       // s, theta_min, I, J, K, inversion, relaxation
   InitialMeshKind initial = InitialMeshKind::Automatic;
   int initialResolution = 0;
-  double initialSize = 0.0;       // CAD: size of Gmsh's initial mesh (0: diagonal / 20)
-  int threads = 0;                // 0: all cores
+  double initialSize = 0.0;  // CAD: size of Gmsh's initial mesh (0: diagonal / 20)
+  int threads = 0;           // 0: all cores
   int verbosity = 1;
   bool volume = false;
-  bool heal = true;               // the OCC healing options as one switch...
-  bool sew = true;                // ...and sewing, which IGES needs
+  bool heal = true;  // the OCC healing options as one switch...
+  bool sew = true;   // ...and sewing, which IGES needs
   std::vector<std::pair<std::string, double>> gmshNumbers;  // -setnumber Name value
   bool help = false;
 };

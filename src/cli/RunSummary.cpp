@@ -46,8 +46,7 @@ void printSummary(std::ostream& out, const RunSummary& s) {
     total += t;
   }
   out << " total " << total << " s\n";
-  for (const std::string& d : s.degraded)
-    out << "Warning : " << d << ": below the quality asked\n";
+  for (const std::string& d : s.degraded) out << "Warning : " << d << ": below the quality asked\n";
   out.unsetf(std::ios::floatfield);
 }
 
@@ -59,27 +58,27 @@ void writeJsonReport(const std::string& path, const RunSummary& s) {
     const QualitySummary& q = s.quality;
     f << std::setprecision(10);
     f << "{\n  \"input\": \"" << s.input << "\",\n  \"output\": \"" << s.output << "\",\n";
-    f << "  \"options\": {\"L\": " << s.options.targetLength << ", \"s\": "
-      << s.options.anisotropy << ", \"h\": " << s.options.scale
-      << ", \"theta_min\": " << s.options.minAngleDeg << ", \"I\": " << s.options.outerIterations
-      << ", \"J\": " << s.options.collapseIterations << ", \"K\": " << s.options.smoothIterations
+    f << "  \"options\": {\"L\": " << s.options.targetLength << ", \"s\": " << s.options.anisotropy
+      << ", \"h\": " << s.options.scale << ", \"theta_min\": " << s.options.minAngleDeg
+      << ", \"I\": " << s.options.outerIterations << ", \"J\": " << s.options.collapseIterations
+      << ", \"K\": " << s.options.smoothIterations
       << ", \"inversion_angle\": " << s.options.inversionAngleDeg << "},\n";
     f << "  \"initial_triangles\": " << s.initialTriangles << ",\n";
     f << "  \"triangles\": " << q.triangles << ",\n  \"vertices\": " << q.vertices << ",\n";
-    f << "  \"min_6d_angle\": " << q.minAngleDeg << ",\n  \"mean_min_6d_angle\": "
-      << q.meanMinAngleDeg << ",\n  \"inverted\": " << q.inverted << ",\n";
+    f << "  \"min_6d_angle\": " << q.minAngleDeg
+      << ",\n  \"mean_min_6d_angle\": " << q.meanMinAngleDeg << ",\n  \"inverted\": " << q.inverted
+      << ",\n";
     f << "  \"edge_length_over_L\": {\"min\": " << q.lengthMin << ", \"p05\": " << q.lengthP05
       << ", \"median\": " << q.lengthMedian << ", \"p95\": " << q.lengthP95
-      << ", \"max\": " << q.lengthMax << ", \"fraction_in_0.5_1.5\": "
-      << q.lengthFractionInRange << "},\n";
+      << ", \"max\": " << q.lengthMax << ", \"fraction_in_0.5_1.5\": " << q.lengthFractionInRange
+      << "},\n";
     f << "  \"operations\": {\"flips\": " << s.stats.flips << ", \"splits\": " << s.stats.splits
       << ", \"collapses\": " << s.stats.collapses << ", \"moves\": " << s.stats.moves
       << ", \"flip_guard_hits\": " << s.stats.flipGuardHits
       << ", \"split_guard_hits\": " << s.stats.splitGuardHits << "},\n";
     f << "  \"seconds\": {";
     for (std::size_t i = 0; i < s.phaseSeconds.size(); ++i)
-      f << (i ? ", " : "") << "\"" << s.phaseSeconds[i].first
-        << "\": " << s.phaseSeconds[i].second;
+      f << (i ? ", " : "") << "\"" << s.phaseSeconds[i].first << "\": " << s.phaseSeconds[i].second;
     f << "},\n  \"quality_reached\": " << (s.qualityReached ? "true" : "false") << "\n}\n";
     if (!f) throw std::runtime_error(path + ": cannot write the report");
   }

@@ -17,10 +17,10 @@ enum class InitialMeshKind { Automatic, MarchingTetrahedra, Grid, Octahedron };
 InitialMeshKind parseInitialMeshKind(const std::string& name);
 
 struct AnalyticRunOptions {
-  RemeshOptions remesh;          // targetLength may be 0 when targetTriangles is set
-  long targetTriangles = 0;      // > 0: choose L from the initial mesh's 6D area
+  RemeshOptions remesh;      // targetLength may be 0 when targetTriangles is set
+  long targetTriangles = 0;  // > 0: choose L from the initial mesh's 6D area
   InitialMeshKind initial = InitialMeshKind::Automatic;
-  int initialResolution = 0;     // grid cells per axis; 0 picks the default
+  int initialResolution = 0;  // grid cells per axis; 0 picks the default
 };
 
 struct AnalyticRunResult {

@@ -50,8 +50,8 @@ void PatchRemesher::flipEdges() {
         const double after = std::min(minAngle(c, d, y), minAngle(d, c, x));
         // A quality flip may not make an edge that SAMPLING would split again: on
         // a curved patch that would undo the split that made c or d, forever.
-        conditionB = after > before + kAngleGain &&
-                     length(c, d) <= std::max(longLength_, length(x, y));
+        conditionB =
+            after > before + kAngleGain && length(c, d) <= std::max(longLength_, length(x, y));
       }
       if (!conditionA && !conditionB) continue;
 

@@ -40,7 +40,7 @@ RemeshStats remeshPatch(TriMesh& mesh, const Surface& surface, const RemeshOptio
 
 RemeshStats flipAllEdges(TriMesh& mesh, const Surface& surface, const RemeshOptions& options) {
   PatchRemesher remesher(mesh, surface, options);
-  if (!getenv("R6NOFLIP")) remesher.flipAllEdges();
+  remesher.flipAllEdges();
   return remesher.stats();
 }
 

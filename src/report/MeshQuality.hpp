@@ -12,7 +12,7 @@ namespace remesh6d {
 struct QualitySummary {
   long triangles = 0;
   long vertices = 0;
-  double minAngleDeg = 0.0;   // smallest 6D angle over all triangles
+  double minAngleDeg = 0.0;      // smallest 6D angle over all triangles
   double meanMinAngleDeg = 0.0;  // mean over triangles of their smallest 6D angle
   // 6D edge lengths relative to L: min, 5%, median, 95%, max, and the fraction in
   // [L/2, 1.5 L].
