@@ -47,37 +47,110 @@ GmshSurface::GmshSurface(const CadPatch& patch)
   for (int i = 0; i < kGrid * kGrid; ++i) cells_[i] = 0;
 
   // Cells crossed by a boundary curve, and their neighbours, are "near the trim":
-  // the curves are sampled finely through their uv image on this surface.
+  // each curve is sampled through its uv image on this surface, at least two
+  // samples per cell it crosses (a coarse pass measures that), so no crossed
+  // cell is missed; the neighbours cover the rest of the cell-wide margin.
   bool mapped = true;
   std::vector<double> tmin, tmax, ts, uv;
+  const Vec2 span = uvMax_ - uvMin_;
+  const auto sample = [&](int curve, int count, int which) {
+    ts.resize(static_cast<std::size_t>(count) + 1);
+    for (int i = 0; i <= count; ++i) ts[static_cast<std::size_t>(i)] = tmin[0] + (tmax[0] - tmin[0]) * i / count;
+    gmsh::model::reparametrizeOnSurface(1, curve, ts, tag_, uv, which);
+  };
   for (int curve : patch.curves) {
     gmsh::model::getParametrizationBounds(1, curve, tmin, tmax);
-    ts.clear();
-    constexpr int kSamples = 512;
-    for (int i = 0; i <= kSamples; ++i) ts.push_back(tmin[0] + (tmax[0] - tmin[0]) * i / kSamples);
     for (int which = 0; which < 2; ++which) {
       try {
-        gmsh::model::reparametrizeOnSurface(1, curve, ts, tag_, uv, which);
+        constexpr int kCoarse = 64;
+        sample(curve, kCoarse, which);
+        double cellsCrossed = 0.0;
+        for (std::size_t i = 1; 2 * i + 1 < uv.size(); ++i) {
+          Vec2 d(uv[2 * i] - uv[2 * i - 2], uv[2 * i + 1] - uv[2 * i - 1]);
+          d = blendParameters(Vec2::Zero(), d, 1.0);  // the short way across a seam
+          cellsCrossed += std::abs(d.x()) / span.x() * kGrid + std::abs(d.y()) / span.y() * kGrid;
+        }
+        const int count = static_cast<int>(std::min(20000.0, std::ceil(2.0 * cellsCrossed)));
+        if (count > kCoarse) sample(curve, count, which);
       } catch (const std::string&) {
         if (which == 0) mapped = false;
         break;
       }
-      for (std::size_t i = 0; 2 * i + 1 < uv.size(); ++i) {
-        const int c = cellOf(Vec2(uv[2 * i], uv[2 * i + 1]));
-        if (c < 0) continue;
-        const int ci = c % kGrid, cj = c / kGrid;
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int di = -1; di <= 1; ++di) {
-            int i2 = ci + di, j2 = cj + dj;
-            if (periodicU_) i2 = (i2 + kGrid) % kGrid;
-            if (periodicV_) j2 = (j2 + kGrid) % kGrid;
-            if (i2 >= 0 && i2 < kGrid && j2 >= 0 && j2 < kGrid) cells_[j2 * kGrid + i2] = 3;
-          }
-      }
+      for (std::size_t i = 1; 2 * i + 1 < uv.size(); ++i)
+        addSegment(Vec2(uv[2 * i - 2], uv[2 * i - 1]), Vec2(uv[2 * i], uv[2 * i + 1]));
     }
   }
   if (!mapped)
     for (int i = 0; i < kGrid * kGrid; ++i) cells_[i] = 3;
+}
+
+void GmshSurface::addSegment(const Vec2& a, const Vec2& bIn) {
+  const Vec2 b = blendParameters(a, bIn, 1.0);  // the short way across a seam
+  for (const Vec2& end : {a, b}) {
+    const Vec2 home = wrap(end);
+    const Vec2 shift = home - end;  // this end's cell sees the segment in its own image
+    const int c = cellOf(home);
+    if (c < 0) continue;
+    const int ci = c % kGrid, cj = c / kGrid;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        int i2 = ci + di, j2 = cj + dj;
+        Vec2 image = shift;
+        const Vec2 span = uvMax_ - uvMin_;
+        if (periodicU_ && (i2 < 0 || i2 >= kGrid)) {
+          image.x() += i2 < 0 ? span.x() : -span.x();
+          i2 = (i2 + kGrid) % kGrid;
+        }
+        if (periodicV_ && (j2 < 0 || j2 >= kGrid)) {
+          image.y() += j2 < 0 ? span.y() : -span.y();
+          j2 = (j2 + kGrid) % kGrid;
+        }
+        if (i2 < 0 || i2 >= kGrid || j2 < 0 || j2 >= kGrid) continue;
+        cells_[j2 * kGrid + i2] = 3;
+        segments_[j2 * kGrid + i2].push_back(Segment{a + image, b + image});
+      }
+  }
+}
+
+int GmshSurface::crossesTrim(const Vec2& a, const Vec2& b) const {
+  const Vec2 span = uvMax_ - uvMin_;
+  if (!(span.x() > 0) || !(span.y() > 0)) return -1;
+  const auto cellCoord = [&](const Vec2& p) {
+    return Vec2((p.x() - uvMin_.x()) / span.x() * kGrid, (p.y() - uvMin_.y()) / span.y() * kGrid);
+  };
+  const Vec2 ca = cellCoord(a), cb = cellCoord(b);
+  const int i0 = static_cast<int>(std::floor(std::min(ca.x(), cb.x()))),
+            i1 = static_cast<int>(std::floor(std::max(ca.x(), cb.x())));
+  const int j0 = static_cast<int>(std::floor(std::min(ca.y(), cb.y()))),
+            j1 = static_cast<int>(std::floor(std::max(ca.y(), cb.y())));
+  if (i1 - i0 > 8 || j1 - j0 > 8) return -1;
+  const auto orient = [](const Vec2& p, const Vec2& q, const Vec2& r) {
+    return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
+  };
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      int wi = i, wj = j;
+      Vec2 image = Vec2::Zero();
+      if (periodicU_) {
+        wi = ((i % kGrid) + kGrid) % kGrid;
+        image.x() = (i - wi) / kGrid * span.x();
+      }
+      if (periodicV_) {
+        wj = ((j % kGrid) + kGrid) % kGrid;
+        image.y() = (j - wj) / kGrid * span.y();
+      }
+      if (wi < 0 || wi >= kGrid || wj < 0 || wj >= kGrid) return -1;  // past the bounds
+      const auto it = segments_.find(wj * kGrid + wi);
+      if (it == segments_.end()) continue;
+      for (const Segment& s : it->second) {
+        const Vec2 p = s.a + image, q = s.b + image;
+        const double d1 = orient(a, b, p), d2 = orient(a, b, q);
+        const double d3 = orient(p, q, a), d4 = orient(p, q, b);
+        // Touching counts as crossing: then Gmsh decides.
+        if (d1 * d2 <= 0 && d3 * d4 <= 0) return 1;
+      }
+    }
+  return 0;
 }
 
 GmshSurface::~GmshSurface() {
@@ -275,9 +348,15 @@ SurfacePoint GmshSurface::closestPoint(const Vec3& p, const Vec2* hint) const {
   }
   // Trimmed faces: a projection past a trim curve or into a hole is pulled back
   // along the way from the (inside) start to the last point inside the face.
-  if (!inside(uv) && inside(start)) {
+  // Away from the trim curves the cell cache answers; near them, a way from the
+  // start that crosses no sampled trim segment stays on the start's side.
+  const Vec2 end = blendParameters(start, uv, 1.0);
+  const int c = cellOf(uv);
+  const bool nearTrim = c < 0 || cells_[c].load(std::memory_order_relaxed) == 3;
+  const bool check = nearTrim ? crossesTrim(start, end) != 0 : true;
+  if (check && !inside(uv) && inside(start)) {
     counters_->trimmed.fetch_add(1, std::memory_order_relaxed);
-    Vec2 in = start, out = blendParameters(start, uv, 1.0);
+    Vec2 in = start, out = end;
     for (int i = 0; i < 12; ++i) {
       const Vec2 mid = 0.5 * (in + out);
       (inside(mid) ? in : out) = mid;

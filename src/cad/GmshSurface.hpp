@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "cad/CadModelData.hpp"
@@ -41,6 +42,10 @@ class GmshSurface : public Surface {
   Vec2 nearestNodeUV(const Vec3& p) const;
   Vec3 normalAt(const Vec2& uv) const;
   int cellOf(const Vec2& uv) const;
+  // 1: the uv segment a -> b (b next to a, not wrapped) crosses a trim curve;
+  // 0: it does not; -1: too long to tell from the cells.
+  int crossesTrim(const Vec2& a, const Vec2& b) const;
+  void addSegment(const Vec2& a, const Vec2& b);
 
   int tag_;
   int normalSign_;
@@ -52,8 +57,15 @@ class GmshSurface : public Surface {
   // Trimming cache on a uv grid: 0 unknown, 1 inside, 2 outside, 3 near a trim
   // curve (always asks Gmsh). isInside costs 3-60 us, Newton about 1 us, so the
   // cache answers away from the boundary and Gmsh decides near it.
-  static constexpr int kGrid = 64;
+  static constexpr int kGrid = 256;
   std::unique_ptr<std::atomic<signed char>[]> cells_;
+  // The sampled trim curves as uv segments, filed under every cell near them,
+  // each in that cell's own period image: a projection that does not cross one
+  // stays on the side of its start, with no isInside call (3-165 us each).
+  struct Segment {
+    Vec2 a, b;
+  };
+  std::unordered_map<int, std::vector<Segment>> segments_;
   std::unique_ptr<Counters> counters_;
 };
 

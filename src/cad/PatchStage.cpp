@@ -1,11 +1,65 @@
 #include "cad/PatchStage.hpp"
 
 #include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
 #include <stdexcept>
 #include <unordered_map>
 #include <unordered_set>
 
 namespace remesh6d {
+
+namespace {
+
+// A trimmed face can touch itself at a vertex (cyl_seam_loop.brep: a hole whose
+// two loops meet on the seam at one point): glued along the seam, that vertex
+// has two separate fans of triangles, which no half-edge mesh accepts. Each
+// extra fan gets its own copy of the vertex (same position, so the stitcher
+// maps both back to the one Gmsh node).
+void splitPinchedVertices(std::vector<TriMesh::Vertex>& vertices,
+                          std::vector<std::array<TriMesh::Index, 3>>& triangles,
+                          std::unordered_map<std::size_t, std::vector<TriMesh::Index>>& copies) {
+  std::vector<std::vector<std::size_t>> incident(vertices.size());
+  for (std::size_t f = 0; f < triangles.size(); ++f)
+    for (TriMesh::Index v : triangles[f]) incident[static_cast<std::size_t>(v)].push_back(f);
+  const std::size_t original = vertices.size();
+  for (std::size_t v = 0; v < original; ++v) {
+    const auto& faces = incident[v];
+    if (faces.size() < 2) continue;
+    // Union-find of the faces around v joined by an edge (v, w).
+    std::vector<std::size_t> parent(faces.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    const auto root = [&](std::size_t a) {
+      while (parent[a] != a) a = parent[a] = parent[parent[a]];
+      return a;
+    };
+    std::map<TriMesh::Index, std::size_t> byOther;
+    for (std::size_t i = 0; i < faces.size(); ++i)
+      for (TriMesh::Index w : triangles[faces[i]]) {
+        if (w == static_cast<TriMesh::Index>(v)) continue;
+        const auto [it, fresh] = byOther.emplace(w, i);
+        if (!fresh) parent[root(i)] = root(it->second);
+      }
+    std::map<std::size_t, TriMesh::Index> vertexOfGroup;
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const std::size_t g = root(i);
+      if (!vertexOfGroup.count(g)) {
+        if (vertexOfGroup.empty()) {
+          vertexOfGroup[g] = static_cast<TriMesh::Index>(v);
+        } else {
+          vertexOfGroup[g] = static_cast<TriMesh::Index>(vertices.size());
+          vertices.push_back(vertices[v]);
+          if (vertices[v].tag >= 0) copies[static_cast<std::size_t>(vertices[v].tag)].push_back(vertexOfGroup[g]);
+        }
+      }
+      for (TriMesh::Index& corner : triangles[faces[i]])
+        if (corner == static_cast<TriMesh::Index>(v)) corner = vertexOfGroup[g];
+    }
+  }
+}
+
+}  // namespace
 
 PatchJob::PatchJob(const CadPatch& patch, const CadModelData& model)
     : patch_(&patch), model_(&model), surface_(std::make_unique<GmshSurface>(patch)) {}
@@ -22,18 +76,40 @@ std::map<int, std::vector<CurveNode>> PatchJob::conform(const CurveTargets& targ
       vertices.push_back(TriMesh::makeVertex(n.x, s.n, n.uv, n.dim < 2 ? static_cast<int>(n.id) : -1));
     }
     std::vector<std::array<TriMesh::Index, 3>> triangles(p.triangles.begin(), p.triangles.end());
+    // Copies of each Gmsh node: more than one where the face pinches at a vertex.
+    std::unordered_map<std::size_t, std::vector<TriMesh::Index>> copies;
+    for (const auto& [id, v] : local) copies[id].push_back(v);
+    splitPinchedVertices(vertices, triangles, copies);
     mesh_.build(std::move(vertices), triangles);
+
+    // Which copy of a node a chain goes through: the one with an edge to its
+    // neighbour in the chain.
+    std::set<std::pair<TriMesh::Index, TriMesh::Index>> edges;
+    for (const auto& t : triangles)
+      for (int k = 0; k < 3; ++k) {
+        edges.insert({t[k], t[(k + 1) % 3]});
+        edges.insert({t[(k + 1) % 3], t[k]});
+      }
     for (const auto& c : model_->curves) {
       if (c.degenerate || c.nodes.size() < 2) continue;
       if (std::find(p.curves.begin(), p.curves.end(), c.tag) == p.curves.end()) continue;
       std::vector<TriMesh::Index> chain;
-      for (std::size_t id : c.nodes) {
-        const auto it = local.find(id);
-        if (it == local.end()) break;
-        chain.push_back(it->second);
-      }
+      bool complete = true;
+      for (std::size_t id : c.nodes)
+        if (!copies.count(id)) complete = false;
       // A curve only touching the patch at a point has no chain here.
-      if (chain.size() != c.nodes.size()) continue;
+      if (!complete) continue;
+      for (std::size_t i = 0; i < c.nodes.size(); ++i) {
+        const auto& mine = copies[c.nodes[i]];
+        TriMesh::Index pick = mine[0];
+        if (mine.size() > 1) {
+          const std::size_t j = i + 1 < c.nodes.size() ? i + 1 : i - 1;
+          for (TriMesh::Index candidate : mine)
+            for (TriMesh::Index other : copies[c.nodes[j]])
+              if (edges.count({candidate, other})) pick = candidate;
+        }
+        chain.push_back(pick);
+      }
       chains_[c.tag] = chain;
       chainT_[c.tag] = c.t;
     }

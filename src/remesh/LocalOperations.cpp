@@ -121,7 +121,9 @@ bool PatchRemesher::collapseOnto(Index h, double maxLength) {
   }
   if (mesh_.collapse(h) == TriMesh::kInvalid) return false;
   ++stats_.collapses;
-  forgetFacesAround(b);
+  // a's surviving faces (now b's) were just found not inverted; b's own are unchanged.
+  for (const Index e : ring_)
+    if (TriMesh::face(e) != f && TriMesh::face(e) != gf) rememberFace(TriMesh::face(e), false);
   pushLinkEdges(b);
   flipEdges();
   return true;

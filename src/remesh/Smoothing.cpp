@@ -59,7 +59,8 @@ bool PatchRemesher::smoothVertex(Index v) {
 
   mesh_.move(v, q.x, q.n, q.uv);
   ++stats_.moves;
-  forgetFacesAround(v);
+  // Every face around v was just found not inverted at the new position.
+  mesh_.forEachOutgoing(v, [&](Index h) { rememberFace(TriMesh::face(h), false); });
   pushLinkEdges(v);
   flipEdges();
   return true;
