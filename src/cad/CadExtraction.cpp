@@ -83,7 +83,8 @@ CadCurve extractCurve(int tag, const std::map<int, const CadPoint*>& points) {
   // Gmsh's 1D mesh is monotone in t, so sorting by t gives the chain.
   std::vector<std::size_t> order(nodes.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return param[i] < param[j]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t i, std::size_t j) { return param[i] < param[j]; });
   if (first && first->node) {
     c.nodes.push_back(first->node);
     c.t.push_back(tmin[0]);
@@ -132,8 +133,10 @@ void detectPeriodicity(CadPatch& patch, std::unordered_set<int>& seams) {
 // Shifts an ambiguous (seam) corner by whole periods to lie next to `ref`.
 Vec2 nearestImage(Vec2 uv, const Vec2& ref, const CadPatch& patch) {
   const Vec2 period = patch.uvMax - patch.uvMin;
-  if (patch.periodicU && period.x() > 0) uv.x() -= period.x() * std::round((uv.x() - ref.x()) / period.x());
-  if (patch.periodicV && period.y() > 0) uv.y() -= period.y() * std::round((uv.y() - ref.y()) / period.y());
+  if (patch.periodicU && period.x() > 0)
+    uv.x() -= period.x() * std::round((uv.x() - ref.x()) / period.x());
+  if (patch.periodicV && period.y() > 0)
+    uv.y() -= period.y() * std::round((uv.y() - ref.y()) / period.y());
   return uv;
 }
 
@@ -142,7 +145,8 @@ void reverse(CadPatch& patch) {
   for (auto& c : patch.cornerUV) std::swap(c[1], c[2]);
 }
 
-CadPatch extractPatch(int tag, const std::unordered_map<std::size_t, std::pair<int, int>>& nodeEntity) {
+CadPatch extractPatch(int tag,
+                      const std::unordered_map<std::size_t, std::pair<int, int>>& nodeEntity) {
   CadPatch patch;
   patch.tag = tag;
   std::vector<double> mn, mx;

@@ -18,7 +18,9 @@ void fail(const std::string& path, const std::string& what) {
   throw std::runtime_error("'" + path + "': " + what);
 }
 
-bool isIges(const std::string& ext) { return ext == ".iges" || ext == ".igs"; }
+bool isIges(const std::string& ext) {
+  return ext == ".iges" || ext == ".igs";
+}
 
 // Runs fn with General.AbortOnError = 0 and returns the first error Gmsh logged
 // (empty when none), restoring the option afterwards.
@@ -49,10 +51,12 @@ std::string withErrorsLogged(Fn&& fn) {
 }  // namespace
 
 void applyGmshNumbers(const GmshNumbers& numbers) {
-  for (const auto& [name, value] : numbers) gmshCall("-setnumber " + name, [&] { gmsh::option::setNumber(name, value); });
+  for (const auto& [name, value] : numbers)
+    gmshCall("-setnumber " + name, [&] { gmsh::option::setNumber(name, value); });
 }
 
-void loadCadFile(const std::string& path, const HealingOptions& healing, const GmshNumbers& overrides) {
+void loadCadFile(const std::string& path, const HealingOptions& healing,
+                 const GmshNumbers& overrides) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path, ec)) fail(path, "no such file");
@@ -61,7 +65,8 @@ void loadCadFile(const std::string& path, const HealingOptions& healing, const G
   const std::string ext = lowerExtension(path);
   if (ext != ".step" && ext != ".stp" && ext != ".iges" && ext != ".igs" && ext != ".brep" &&
       ext != ".geo")
-    fail(path, "unknown CAD format '" + ext + "' (expected .step, .stp, .iges, .igs, .brep or .geo)");
+    fail(path,
+         "unknown CAD format '" + ext + "' (expected .step, .stp, .iges, .igs, .brep or .geo)");
   // Gmsh reports an empty STEP file as a model without entities, not as an error.
   if (fs::file_size(path, ec) == 0) fail(path, "the file is empty");
 
@@ -93,7 +98,9 @@ void loadCadFile(const std::string& path, const HealingOptions& healing, const G
   if (surfaces.empty()) fail(path, "the model has no surfaces to mesh");
 }
 
-double defaultInitialSize(double diagonal) { return diagonal / 20.0; }
+double defaultInitialSize(double diagonal) {
+  return diagonal / 20.0;
+}
 
 void makeInitialMesh(const std::string& path, double size, const GmshNumbers& overrides) {
   if (!(size > 0.0)) {
@@ -130,8 +137,9 @@ void makeInitialMesh(const std::string& path, double size, const GmshNumbers& ov
   }
   if (emptyCount > 0)
     fail(path, "the geometry fails to mesh: " + std::to_string(emptyCount) +
-                   " surface(s) got no triangles (surface " + empty + (emptyCount > 8 ? ", ..." : "") +
-                   ")" + (lastError.empty() ? std::string() : ": " + firstLine(lastError)));
+                   " surface(s) got no triangles (surface " + empty +
+                   (emptyCount > 8 ? ", ..." : "") + ")" +
+                   (lastError.empty() ? std::string() : ": " + firstLine(lastError)));
 }
 
 }  // namespace remesh6d

@@ -51,7 +51,7 @@ struct CadPatch {
   // Per corner uv, continuous inside each triangle: a seam node has one uv per
   // side of the seam, Node::uv holds one of them.
   std::vector<std::array<Vec2, 3>> cornerUV;
-  std::vector<int> curves;  // boundary curve tags (a seam curve appears once)
+  std::vector<int> curves;   // boundary curve tags (a seam curve appears once)
   std::vector<int> volumes;  // volumes bounded by this surface
 };
 

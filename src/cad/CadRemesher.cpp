@@ -27,7 +27,9 @@ namespace remesh6d {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // Runs fn(i) for i in [0, n) on `threads` threads. Work is handed out by an atomic
 // counter, results go to slots indexed by i, so the outcome does not depend on
@@ -64,20 +66,13 @@ std::string fixed(double v, int digits = 2) {
 
 }  // namespace
 
-bool patchQualityReached(const QualitySummary& q, const std::vector<double>& minAngles,
-                         double minAngleDeg) {
-  if (q.inverted > 0) return false;
-  const auto good = std::count_if(minAngles.begin(), minAngles.end(),
-                                  [&](double a) { return a >= 0.5 * minAngleDeg; });
-  return minAngles.empty() || static_cast<double>(good) >= 0.99 * static_cast<double>(minAngles.size());
-}
-
 CadRemeshSummary remeshCadFile(const std::string& input, const std::string& output,
                                const CadRemeshOptions& options) {
   const auto start = Clock::now();
   const RemeshOptions& ro = options.remesh;
   if (!(ro.anisotropy >= 0.0) || !std::isfinite(ro.anisotropy))
-    throw std::invalid_argument("--anisotropy must be >= 0 (got " + std::to_string(ro.anisotropy) + ")");
+    throw std::invalid_argument("--anisotropy must be >= 0 (got " + std::to_string(ro.anisotropy) +
+                                ")");
   if (ro.targetLength < 0.0 || !std::isfinite(ro.targetLength) ||
       (ro.targetLength == 0.0 && !(options.relativeSize > 0.0) && options.targetTriangles <= 0))
     throw std::invalid_argument("--size must be > 0 (or give a relative size or a triangle count)");
@@ -104,10 +99,12 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   summary.curves = static_cast<int>(model.curves.size());
   summary.surfaces = static_cast<int>(model.patches.size());
   summary.volumes = static_cast<int>(model.volumes.size());
-  for (const auto& p : model.patches) summary.initialTriangles += static_cast<long>(p.triangles.size());
-  report("load: " + std::to_string(summary.surfaces) + " surfaces, " + std::to_string(summary.curves) +
-         " curves, " + std::to_string(summary.points) + " points, " + std::to_string(summary.volumes) +
-         " volumes; initial mesh " + std::to_string(summary.initialTriangles) + " triangles (" +
+  for (const auto& p : model.patches)
+    summary.initialTriangles += static_cast<long>(p.triangles.size());
+  report("load: " + std::to_string(summary.surfaces) + " surfaces, " +
+         std::to_string(summary.curves) + " curves, " + std::to_string(summary.points) +
+         " points, " + std::to_string(summary.volumes) + " volumes; initial mesh " +
+         std::to_string(summary.initialTriangles) + " triangles (" +
          fixed(summary.loadSeconds + summary.initialMeshSeconds + summary.extractSeconds) + " s)");
 
   const int threads = options.threads > 0
@@ -137,10 +134,12 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
         const auto& tri = p.triangles[f];
         Vec3 n[3];
         for (int k = 0; k < 3; ++k) n[k] = job->surface().evaluate(p.cornerUV[f][k]).n;
-        area6 += metric.area(p.nodes[tri[0]].x, n[0], p.nodes[tri[1]].x, n[1], p.nodes[tri[2]].x, n[2]);
+        area6 +=
+            metric.area(p.nodes[tri[0]].x, n[0], p.nodes[tri[1]].x, n[1], p.nodes[tri[2]].x, n[2]);
       }
     }
-    used.targetLength = std::sqrt(area6 / (static_cast<double>(options.targetTriangles) * std::sqrt(3.0) / 4.0));
+    used.targetLength =
+        std::sqrt(area6 / (static_cast<double>(options.targetTriangles) * std::sqrt(3.0) / 4.0));
   }
   if (!(used.targetLength > 0.0)) throw std::invalid_argument("--size must be > 0");
   summary.used = used;
@@ -159,7 +158,8 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
       std::vector<const CurveSide*> sidePtrs;
       for (int s : c.surfaces)
         if (const auto it = jobByTag.find(s); it != jobByTag.end()) {
-          sides.push_back(std::make_unique<GmshCurveSide>(c.tag, s, it->second->patch().normalSign));
+          sides.push_back(
+              std::make_unique<GmshCurveSide>(c.tag, s, it->second->patch().normalSign));
           sidePtrs.push_back(sides.back().get());
         }
       // A free curve (no surface) keeps Gmsh's nodes: no normal to measure with.
@@ -178,8 +178,8 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
         targets[model.curves[i].tag] = std::move(resampled[i]);
       }
     summary.curveSeconds = since(t);
-    report("curves: " + std::to_string(targets.size()) + " curves resampled, " + std::to_string(curveNodes) +
-           " nodes (" + fixed(summary.curveSeconds) + " s)");
+    report("curves: " + std::to_string(targets.size()) + " curves resampled, " +
+           std::to_string(curveNodes) + " nodes (" + fixed(summary.curveSeconds) + " s)");
   }
 
   // ---- patch stage ----
@@ -188,7 +188,8 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   for (int round = 0; round < 4; ++round) {
     std::vector<std::map<int, std::vector<CurveNode>>> extras(jobs.size());
     parallelFor(jobs.size(), threads, [&](std::size_t i) {
-      extras[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] { return jobs[i]->conform(targets); });
+      extras[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag),
+                           [&] { return jobs[i]->conform(targets); });
     });
     // A chain node a patch could not remove goes onto the curve for every patch
     // sharing it: conformity first, the curve's spacing second.
@@ -197,7 +198,9 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
       for (const auto& [curve, nodes] : extras[i]) {
         auto& target = targets[curve];
         for (const CurveNode& n : nodes) {
-          if (std::any_of(target.begin(), target.end(), [&](const CurveNode& m) { return m.x == n.x; })) continue;
+          if (std::any_of(target.begin(), target.end(),
+                          [&](const CurveNode& m) { return m.x == n.x; }))
+            continue;
           const auto at = std::upper_bound(target.begin() + 1, target.end() - 1, n.t,
                                            [](double v, const CurveNode& m) { return v < m.t; });
           target.insert(at, n);
@@ -210,7 +213,8 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
 
   std::vector<RemeshStats> stats(jobs.size());
   parallelFor(jobs.size(), threads, [&](std::size_t i) {
-    stats[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] { return jobs[i]->remesh(used); });
+    stats[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag),
+                        [&] { return jobs[i]->remesh(used); });
   });
   summary.patchSeconds = since(t);
 
@@ -236,7 +240,8 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     for (TriMesh::Index f = 0; f < mesh.faceSlots(); ++f) {
       if (!mesh.faceAlive(f)) continue;
       const auto c = mesh.faceVertices(f);
-      sp.triangles.push_back({index[static_cast<std::size_t>(c[0])], index[static_cast<std::size_t>(c[1])],
+      sp.triangles.push_back({index[static_cast<std::size_t>(c[0])],
+                              index[static_cast<std::size_t>(c[1])],
                               index[static_cast<std::size_t>(c[2])]});
     }
     sp.faceValues = faceMinAngles(mesh, used.normalWeight());
@@ -248,7 +253,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
       return summarizeQuality(mesh, used.normalWeight(), used.targetLength, &jobs[i]->surface(),
                               used.inversionAngleDeg);
     });
-    ps.qualityReached = patchQualityReached(ps.quality, sp.faceValues, used.minAngleDeg);
+    ps.qualityReached = qualityReached(ps.quality, sp.faceValues, used.minAngleDeg);
   });
   double angleSum = 0.0;
   summary.minAngleDeg = 180.0;
@@ -257,20 +262,22 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     summary.stats += ps.stats;
     summary.triangles += ps.quality.triangles;
     angleSum += ps.quality.meanMinAngleDeg * static_cast<double>(ps.quality.triangles);
-    if (ps.quality.triangles > 0) summary.minAngleDeg = std::min(summary.minAngleDeg, ps.quality.minAngleDeg);
+    if (ps.quality.triangles > 0)
+      summary.minAngleDeg = std::min(summary.minAngleDeg, ps.quality.minAngleDeg);
     if (!ps.qualityReached) summary.degraded.push_back(ps.tag);
   }
-  summary.meanMinAngleDeg = summary.triangles ? angleSum / static_cast<double>(summary.triangles) : 0.0;
-  report("patches: " + std::to_string(jobs.size()) + " surfaces, " + std::to_string(summary.triangles) +
-         " triangles, smallest / mean 6D angle " + fixed(summary.minAngleDeg, 1) + " / " +
-         fixed(summary.meanMinAngleDeg, 1) + " deg, " + std::to_string(summary.degraded.size()) +
-         " below the quality asked (" + fixed(summary.patchSeconds) + " s on " + std::to_string(threads) +
-         " threads)");
+  summary.meanMinAngleDeg =
+      summary.triangles ? angleSum / static_cast<double>(summary.triangles) : 0.0;
+  report("patches: " + std::to_string(jobs.size()) + " surfaces, " +
+         std::to_string(summary.triangles) + " triangles, smallest / mean 6D angle " +
+         fixed(summary.minAngleDeg, 1) + " / " + fixed(summary.meanMinAngleDeg, 1) + " deg, " +
+         std::to_string(summary.degraded.size()) + " below the quality asked (" +
+         fixed(summary.patchSeconds) + " s on " + std::to_string(threads) + " threads)");
 
   // ---- stitch, volume, write ----
   t = Clock::now();
-  const StitchResult written =
-      gmshCall("cannot write the mesh back on '" + input + "'", [&] { return stitch(model, targets, stitched); });
+  const StitchResult written = gmshCall("cannot write the mesh back on '" + input + "'",
+                                        [&] { return stitch(model, targets, stitched); });
   summary.nodes = written.nodes;
   summary.stitchSeconds = since(t);
   if (written.unresolved > 0)
@@ -284,7 +291,8 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     gmsh::model::mesh::getElementsByType(4, tets, tetNodes);
     summary.tetrahedra = static_cast<long>(tets.size());
     summary.volumeSeconds = since(t);
-    report("volume: " + std::to_string(summary.tetrahedra) + " tetrahedra (" + fixed(summary.volumeSeconds) + " s)");
+    report("volume: " + std::to_string(summary.tetrahedra) + " tetrahedra (" +
+           fixed(summary.volumeSeconds) + " s)");
   }
 
   t = Clock::now();
@@ -300,7 +308,8 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
       std::vector<std::vector<double>> data;
       data.reserve(written.triangleValues.size());
       for (double v : written.triangleValues) data.push_back({v});
-      gmsh::view::addModelData(view, 0, modelName, "ElementData", written.triangleTags, data, 0.0, 1);
+      gmsh::view::addModelData(view, 0, modelName, "ElementData", written.triangleTags, data, 0.0,
+                               1);
       gmsh::option::setNumber("PostProcessing.SaveMesh", 0);
       gmsh::option::setNumber("PostProcessing.SaveInterpolationMatrices", 0);
       gmsh::view::write(view, out.path(), true);
@@ -310,7 +319,8 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   out.commit();
   summary.writeSeconds = since(t);
   summary.totalSeconds = since(start);
-  report("write: " + output + " (" + fixed(summary.writeSeconds) + " s); total " + fixed(summary.totalSeconds) + " s");
+  report("write: " + output + " (" + fixed(summary.writeSeconds) + " s); total " +
+         fixed(summary.totalSeconds) + " s");
   return summary;
 }
 

@@ -65,9 +65,4 @@ struct CadRemeshSummary {
 CadRemeshSummary remeshCadFile(const std::string& input, const std::string& output,
                                const CadRemeshOptions& options);
 
-// The rule of the CLI's exit status 1, per patch: no inverted face and at least
-// 99 % of the faces with a smallest 6D angle >= theta_min / 2.
-bool patchQualityReached(const QualitySummary& quality, const std::vector<double>& minAngles,
-                         double minAngleDeg);
-
 }  // namespace remesh6d

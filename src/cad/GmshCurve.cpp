@@ -19,7 +19,9 @@ Buffers& buffers() {
   return b;
 }
 
-Vec3 vec(const std::vector<double>& a) { return Vec3(a[0], a[1], a[2]); }
+Vec3 vec(const std::vector<double>& a) {
+  return Vec3(a[0], a[1], a[2]);
+}
 
 }  // namespace
 
@@ -32,9 +34,7 @@ bool isSingular(const std::vector<double>& d1) {
   return !(su.cross(sv).norm() > 1e-8 * scale) || !(scale > 0);
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 GmshCurve::GmshCurve(const CadCurve& curve) : tag_(curve.tag), chainT_(curve.t), chainX_(curve.x) {
   std::vector<double> tmin, tmax;

@@ -1,13 +1,13 @@
 #include "cad/GmshSurface.hpp"
 
-#include "cad/GmshCurve.hpp"
-
 #include <gmsh.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+
+#include "cad/GmshCurve.hpp"
 
 namespace remesh6d {
 
@@ -55,7 +55,8 @@ GmshSurface::GmshSurface(const CadPatch& patch)
   const Vec2 span = uvMax_ - uvMin_;
   const auto sample = [&](int curve, int count, int which) {
     ts.resize(static_cast<std::size_t>(count) + 1);
-    for (int i = 0; i <= count; ++i) ts[static_cast<std::size_t>(i)] = tmin[0] + (tmax[0] - tmin[0]) * i / count;
+    for (int i = 0; i <= count; ++i)
+      ts[static_cast<std::size_t>(i)] = tmin[0] + (tmax[0] - tmin[0]) * i / count;
     gmsh::model::reparametrizeOnSurface(1, curve, ts, tag_, uv, which);
   };
   for (int curve : patch.curves) {
@@ -80,8 +81,39 @@ GmshSurface::GmshSurface(const CadPatch& patch)
         addSegment(Vec2(uv[2 * i - 2], uv[2 * i - 1]), Vec2(uv[2 * i], uv[2 * i + 1]));
     }
   }
-  if (!mapped)
+  if (!mapped) {
     for (int i = 0; i < kGrid * kGrid; ++i) cells_[i] = 3;
+    return;
+  }
+  // The cells away from the trim curves fall into connected regions that are
+  // wholly inside or wholly outside: one isInside call per region (at its first
+  // cell's centre) classifies them all, instead of one call per cell.
+  std::vector<int> stack;
+  std::vector<double> centre(2);
+  for (int seed = 0; seed < kGrid * kGrid; ++seed) {
+    if (cells_[seed] != 0) continue;
+    centre[0] = uvMin_.x() + (seed % kGrid + 0.5) / kGrid * span.x();
+    centre[1] = uvMin_.y() + (seed / kGrid + 0.5) / kGrid * span.y();
+    const signed char state = gmsh::model::isInside(2, tag_, centre) > 0 ? 1 : 2;
+    cells_[seed] = state;
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      const int ci = c % kGrid, cj = c / kGrid;
+      const int around[4][2] = {{ci - 1, cj}, {ci + 1, cj}, {ci, cj - 1}, {ci, cj + 1}};
+      for (const auto& n : around) {
+        int i2 = n[0], j2 = n[1];
+        if (periodicU_) i2 = (i2 + kGrid) % kGrid;
+        if (periodicV_) j2 = (j2 + kGrid) % kGrid;
+        if (i2 < 0 || i2 >= kGrid || j2 < 0 || j2 >= kGrid) continue;
+        const int k = j2 * kGrid + i2;
+        if (cells_[k] != 0) continue;
+        cells_[k] = state;
+        stack.push_back(k);
+      }
+    }
+  }
 }
 
 void GmshSurface::addSegment(const Vec2& a, const Vec2& bIn) {
@@ -155,7 +187,8 @@ int GmshSurface::crossesTrim(const Vec2& a, const Vec2& b) const {
 
 GmshSurface::~GmshSurface() {
   if (std::getenv("REMESH6D_DEBUG_COUNTERS"))
-    std::fprintf(stderr, "surface %d: %ld queries, %ld Newton failures, %ld isInside calls, %ld trimmed\n",
+    std::fprintf(stderr,
+                 "surface %d: %ld queries, %ld Newton failures, %ld isInside calls, %ld trimmed\n",
                  tag_, counters_->queries.load(), counters_->newtonFailures.load(),
                  counters_->insideCalls.load(), counters_->trimmed.load());
 }

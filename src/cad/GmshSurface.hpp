@@ -36,7 +36,7 @@ class GmshSurface : public Surface {
   const Counters& counters() const { return *counters_; }
 
  private:
-  Vec2 wrap(Vec2 uv) const;  // into the parameter bounds along periodic directions
+  Vec2 wrap(Vec2 uv) const;   // into the parameter bounds along periodic directions
   Vec2 clamp(Vec2 uv) const;  // into the bounds along the other directions
   bool newton(const Vec3& p, Vec2& uv) const;
   Vec2 nearestNodeUV(const Vec3& p) const;

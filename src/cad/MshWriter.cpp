@@ -82,7 +82,8 @@ void writeTriMesh(const TriMesh& mesh, const std::vector<double>& faceValues,
     std::vector<std::vector<double>> data;
     data.reserve(faceValues.size());
     for (double value : faceValues) data.push_back({value});
-    gmsh::view::addModelData(view, 0, ScratchModel::kName, "ElementData", elementTags, data, 0.0, 1);
+    gmsh::view::addModelData(view, 0, ScratchModel::kName, "ElementData", elementTags, data, 0.0,
+                             1);
     // The view goes into the same .msh ($ElementData after $Elements); other
     // formats cannot hold it.
     // SaveMesh 0, or Gmsh appends a second copy of the mesh before the data.

@@ -50,7 +50,8 @@ void splitPinchedVertices(std::vector<TriMesh::Vertex>& vertices,
         } else {
           vertexOfGroup[g] = static_cast<TriMesh::Index>(vertices.size());
           vertices.push_back(vertices[v]);
-          if (vertices[v].tag >= 0) copies[static_cast<std::size_t>(vertices[v].tag)].push_back(vertexOfGroup[g]);
+          if (vertices[v].tag >= 0)
+            copies[static_cast<std::size_t>(vertices[v].tag)].push_back(vertexOfGroup[g]);
         }
       }
       for (TriMesh::Index& corner : triangles[faces[i]])
@@ -73,7 +74,8 @@ std::map<int, std::vector<CurveNode>> PatchJob::conform(const CurveTargets& targ
     for (const auto& n : p.nodes) {
       const SurfacePoint s = surface_->evaluate(n.uv);
       local[n.id] = static_cast<TriMesh::Index>(vertices.size());
-      vertices.push_back(TriMesh::makeVertex(n.x, s.n, n.uv, n.dim < 2 ? static_cast<int>(n.id) : -1));
+      vertices.push_back(
+          TriMesh::makeVertex(n.x, s.n, n.uv, n.dim < 2 ? static_cast<int>(n.id) : -1));
     }
     std::vector<std::array<TriMesh::Index, 3>> triangles(p.triangles.begin(), p.triangles.end());
     // Copies of each Gmsh node: more than one where the face pinches at a vertex.

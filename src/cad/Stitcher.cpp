@@ -9,7 +9,9 @@ namespace remesh6d {
 namespace {
 
 using Key = std::array<double, 3>;
-Key key(const Vec3& x) { return {x.x(), x.y(), x.z()}; }
+Key key(const Vec3& x) {
+  return {x.x(), x.y(), x.z()};
+}
 
 }  // namespace
 
@@ -83,8 +85,9 @@ StitchResult stitch(const CadModelData& model, const CurveTargets& targets,
         // Should not happen; keep the mesh valid by making it a surface node.
         ++result.unresolved;
         boundary[k] = nextNode++;
-        gmsh::model::mesh::addNodes(2, sp.tag, {boundary[k]},
-                                    {sp.boundaryX[k].x(), sp.boundaryX[k].y(), sp.boundaryX[k].z()});
+        gmsh::model::mesh::addNodes(
+            2, sp.tag, {boundary[k]},
+            {sp.boundaryX[k].x(), sp.boundaryX[k].y(), sp.boundaryX[k].z()});
       }
     }
     if (!inner.empty()) gmsh::model::mesh::addNodes(2, sp.tag, inner, xyz, uv);

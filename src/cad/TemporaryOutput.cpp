@@ -26,11 +26,14 @@ TemporaryOutput::TemporaryOutput(const std::string& destination) : destination_(
   const fs::path folder = dest.has_parent_path() ? dest.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(folder, ec))
-    throw std::runtime_error("'" + destination + "': folder '" + folder.string() + "' does not exist");
+    throw std::runtime_error("'" + destination + "': folder '" + folder.string() +
+                             "' does not exist");
   // pid + counter: two runs, or two writes of one run, never share a temporary.
   static std::atomic<int> counter{0};
   const std::string unique = std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  temporary_ = (folder / ("." + dest.stem().string() + ".part-" + unique + dest.extension().string())).string();
+  temporary_ =
+      (folder / ("." + dest.stem().string() + ".part-" + unique + dest.extension().string()))
+          .string();
 }
 
 TemporaryOutput::~TemporaryOutput() {
@@ -45,7 +48,8 @@ void TemporaryOutput::commit() {
   if (!fs::exists(temporary_, ec))
     throw std::runtime_error("'" + destination_ + "': nothing was written");
   fs::rename(temporary_, destination_, ec);
-  if (ec) throw std::runtime_error("'" + destination_ + "': cannot rename the output: " + ec.message());
+  if (ec)
+    throw std::runtime_error("'" + destination_ + "': cannot rename the output: " + ec.message());
   committed_ = true;
 }
 

@@ -24,8 +24,9 @@ struct CommandLine {
   int threads = 0;           // 0: all cores
   int verbosity = 1;
   bool volume = false;
-  bool heal = true;  // the OCC healing options as one switch...
-  bool sew = true;   // ...and sewing, which IGES needs
+  // OpenCASCADE healing at import (Gmsh's Geometry.OCCFix*, OCCSewFaces).
+  bool fixDegenerated = false, fixSmallEdges = false, fixSmallFaces = false;
+  std::string sewFaces = "auto";  // auto: IGES files with more than one face
   std::vector<std::pair<std::string, double>> gmshNumbers;  // -setnumber Name value
   bool help = false;
 };

@@ -8,15 +8,6 @@
 
 namespace remesh6d {
 
-bool qualityReached(const QualitySummary& q, const std::vector<double>& minAngles,
-                    double minAngleDeg) {
-  if (q.inverted > 0) return false;
-  const auto good = std::count_if(minAngles.begin(), minAngles.end(),
-                                  [&](double a) { return a >= 0.5 * minAngleDeg; });
-  return minAngles.empty() ||
-         static_cast<double>(good) >= 0.99 * static_cast<double>(minAngles.size());
-}
-
 void printSummary(std::ostream& out, const RunSummary& s) {
   const QualitySummary& q = s.quality;
   out << std::fixed;
@@ -30,10 +21,11 @@ void printSummary(std::ostream& out, const RunSummary& s) {
       << q.meanMinAngleDeg << " deg";
   if (q.inverted >= 0) out << ", " << q.inverted << " inverted";
   out << "\n";
-  out << std::setprecision(3) << "Info    : 6D edge length / L: min " << q.lengthMin << ", 5% "
-      << q.lengthP05 << ", median " << q.lengthMedian << ", 95% " << q.lengthP95 << ", max "
-      << q.lengthMax << "; " << std::setprecision(1) << 100.0 * q.lengthFractionInRange
-      << "% in [0.5, 1.5]\n";
+  out << std::setprecision(3) << "Info    : 6D edge length / L: min " << q.lengthMin;
+  if (s.lengthPercentiles)
+    out << ", 5% " << q.lengthP05 << ", median " << q.lengthMedian << ", 95% " << q.lengthP95;
+  out << ", max " << q.lengthMax << "; " << std::setprecision(1)
+      << 100.0 * q.lengthFractionInRange << "% in [0.5, 1.5]\n";
   out << "Info    : " << s.stats.flips << " flips, " << s.stats.splits << " splits, "
       << s.stats.collapses << " collapses, " << s.stats.moves << " moves";
   if (s.stats.flipGuardHits > 0) out << ", flip guard hit " << s.stats.flipGuardHits << " times";

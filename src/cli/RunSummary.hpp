@@ -17,6 +17,7 @@ struct RunSummary {
   std::string output;
   RemeshOptions options;
   QualitySummary quality;
+  bool lengthPercentiles = true;  // false when summed over patches (min, max, fraction only)
   RemeshStats stats;
   long initialTriangles = 0;
   std::vector<std::pair<std::string, double>> phaseSeconds;  // in run order
@@ -27,10 +28,5 @@ struct RunSummary {
 void printSummary(std::ostream& out, const RunSummary& s);
 // Writes the JSON report to `path` (temporary file + rename). Throws on failure.
 void writeJsonReport(const std::string& path, const RunSummary& s);
-
-// The quality asked: no inverted face, and at least 99% of triangles with their
-// smallest 6D angle >= theta_min / 2.
-bool qualityReached(const QualitySummary& q, const std::vector<double>& minAngles,
-                    double minAngleDeg);
 
 }  // namespace remesh6d

@@ -1,9 +1,12 @@
 // remesh6d: curvature-adapted anisotropic remeshing of CAD models and analytic
 // surfaces by the 6D embedding method.
+#include <unistd.h>
+
 #include <chrono>
 #include <iostream>
 #include <stdexcept>
 
+#include "cad/CadRemesher.hpp"
 #include "cad/GmshSession.hpp"
 #include "cad/MshWriter.hpp"
 #include "cli/CommandLine.hpp"
@@ -60,6 +63,64 @@ int runAnalytic(const CommandLine& cl) {
   return s.qualityReached ? kSuccess : kDegraded;
 }
 
+int runCad(const CommandLine& cl) {
+  CadRemeshOptions options;
+  options.remesh = cl.remesh;
+  options.remesh.targetLength = cl.size;
+  options.relativeSize = cl.relativeSize;
+  options.targetTriangles = cl.targetTriangles;
+  options.healing.fixDegenerated = cl.fixDegenerated;
+  options.healing.fixSmallEdges = cl.fixSmallEdges;
+  options.healing.fixSmallFaces = cl.fixSmallFaces;
+  options.healing.sewFaces = cl.sewFaces == "on"    ? HealingOptions::Sew::kOn
+                             : cl.sewFaces == "off" ? HealingOptions::Sew::kOff
+                                                    : HealingOptions::Sew::kAutomatic;
+  options.initialSize = cl.initialSize;
+  options.threads = cl.threads;
+  options.volume = cl.volume;
+  options.verbosity = cl.verbosity >= 3 ? 2 : (cl.verbosity >= 1 ? 1 : 0);
+  options.gmshNumbers = cl.gmshNumbers;
+  // Progress per stage on a terminal (or always at -v 2 and more).
+  if (cl.verbosity >= 2 || (cl.verbosity >= 1 && isatty(STDOUT_FILENO)))
+    options.progress = [](const std::string& line) { std::cout << "Info    : " << line << "\n"; };
+
+  GmshSession session(options.verbosity);
+  const CadRemeshSummary r = remeshCadFile(cl.input, cl.output, options);
+
+  RunSummary s;
+  s.input = cl.input;
+  s.output = cl.output;
+  s.options = r.used;
+  s.initialTriangles = r.initialTriangles;
+  s.stats = r.stats;
+  s.lengthPercentiles = false;
+  QualitySummary& q = s.quality;
+  q.triangles = r.triangles;
+  q.vertices = r.nodes;
+  q.minAngleDeg = r.minAngleDeg;
+  q.meanMinAngleDeg = r.meanMinAngleDeg;
+  q.inverted = 0;
+  q.lengthMin = 1e300;
+  double inRange = 0.0;
+  for (const CadPatchSummary& p : r.patches) {
+    q.inverted += p.quality.inverted;
+    q.edges += p.quality.edges;
+    q.lengthMin = std::min(q.lengthMin, p.quality.lengthMin);
+    q.lengthMax = std::max(q.lengthMax, p.quality.lengthMax);
+    inRange += p.quality.lengthFractionInRange * static_cast<double>(p.quality.edges);
+  }
+  if (q.edges > 0) q.lengthFractionInRange = inRange / static_cast<double>(q.edges);
+  s.phaseSeconds = {{"load", r.loadSeconds},        {"initial", r.initialMeshSeconds},
+                    {"extract", r.extractSeconds},  {"curves", r.curveSeconds},
+                    {"patches", r.patchSeconds},    {"stitch", r.stitchSeconds},
+                    {"volume", r.volumeSeconds},    {"write", r.writeSeconds}};
+  for (int tag : r.degraded) s.degraded.push_back("surface " + std::to_string(tag));
+  s.qualityReached = r.degraded.empty();
+  if (cl.verbosity >= 1) printSummary(std::cout, s);
+  if (!cl.report.empty()) writeJsonReport(cl.report, s);
+  return s.qualityReached ? kSuccess : kDegraded;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,7 +131,7 @@ int main(int argc, char** argv) {
       return kSuccess;
     }
     if (!cl.surface.empty()) return runAnalytic(cl);
-    throw std::runtime_error(cl.input + ": CAD input is not wired in yet");
+    return runCad(cl);
   } catch (const std::exception& e) {
     std::cerr << "Error   : " << e.what() << "\n";
     return kFailure;

@@ -80,6 +80,15 @@ QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double
   return q;
 }
 
+bool qualityReached(const QualitySummary& q, const std::vector<double>& minAngles,
+                    double minAngleDeg) {
+  if (q.inverted > 0) return false;
+  const auto good = std::count_if(minAngles.begin(), minAngles.end(),
+                                  [&](double a) { return a >= 0.5 * minAngleDeg; });
+  return minAngles.empty() ||
+         static_cast<double>(good) >= 0.99 * static_cast<double>(minAngles.size());
+}
+
 Stretch triangleStretch(const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 centroid = (a + b + c) / 3.0;
   const Vec3 normal = (b - a).cross(c - a);

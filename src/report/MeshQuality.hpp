@@ -29,6 +29,12 @@ std::vector<double> faceMinAngles(const TriMesh& mesh, double normalWeight);
 QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double targetLength,
                                 const Surface* surface, double inversionAngleDeg = 90.0);
 
+// The quality asked of a patch (the CLI's exit status 1 when a patch misses it):
+// no inverted face, and at least 99% of the triangles with a smallest 6D angle
+// >= theta_min / 2. `minAngles` as returned by faceMinAngles.
+bool qualityReached(const QualitySummary& quality, const std::vector<double>& minAngles,
+                    double minAngleDeg);
+
 // In-plane second-moment tensor of a triangle's vertices: stretch is
 // sqrt(lambda_max / lambda_min) (1 for an equilateral triangle, k when stretched k
 // times along one axis) and `axis` the unit main direction.

@@ -1,0 +1,244 @@
+#include "cad/MeshReader.hpp"
+
+#include <gmsh.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+#include <unordered_map>
+
+#include "cad/CadExtraction.hpp"
+#include "cad/CadLoader.hpp"
+#include "cad/GmshSession.hpp"
+#include "cad/GmshSurface.hpp"
+#include "judge/TriangleTree.hpp"
+
+namespace remesh6d {
+namespace {
+
+void requireReadable(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error("'" + path + "': no such file");
+}
+
+int threadCount(int asked) {
+  return asked > 0 ? asked : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+}  // namespace
+
+TriangleSoup readTriangleMesh(const std::string& path) {
+  requireReadable(path);
+  const std::string context = "'" + path + "'";
+  gmshCall(context, [&] {
+    gmsh::clear();
+    gmsh::open(path);
+  });
+  TriangleSoup soup;
+  gmshCall(context, [&] {
+    std::vector<std::size_t> tags;
+    std::vector<double> coord, param;
+    gmsh::model::mesh::getNodes(tags, coord, param, -1, -1, false, false);
+    std::unordered_map<std::size_t, int> index;
+    index.reserve(tags.size());
+    std::vector<std::size_t> order(tags.size());
+    for (std::size_t i = 0; i < tags.size(); ++i) order[i] = i;
+    // Tag order: the soup does not depend on how Gmsh stores its entities.
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return tags[a] < tags[b]; });
+    for (std::size_t i : order) {
+      if (index.count(tags[i])) continue;  // a node listed by two entities
+      index.emplace(tags[i], static_cast<int>(soup.points.size()));
+      soup.points.emplace_back(coord[3 * i], coord[3 * i + 1], coord[3 * i + 2]);
+    }
+    std::vector<int> types;
+    std::vector<std::vector<std::size_t>> elementTags, nodeTags;
+    gmsh::model::mesh::getElements(types, elementTags, nodeTags, 2, -1);
+    for (std::size_t k = 0; k < types.size(); ++k) {
+      std::string name;
+      int dim = 0, order = 0, numNodes = 0, numPrimary = 0;
+      std::vector<double> local;
+      gmsh::model::mesh::getElementProperties(types[k], name, dim, order, numNodes, local,
+                                              numPrimary);
+      if (numPrimary != 3 && numPrimary != 4) continue;  // polygons etc.: not ours to judge
+      const auto& nodes = nodeTags[k];
+      auto at = [&](std::size_t e, int c) {
+        const auto it = index.find(nodes[e * numNodes + c]);
+        if (it == index.end()) throw std::runtime_error(context + ": element with an unknown node");
+        return it->second;
+      };
+      for (std::size_t e = 0; e < elementTags[k].size(); ++e) {
+        if (numPrimary == 3) {
+          soup.triangles.push_back({at(e, 0), at(e, 1), at(e, 2)});
+        } else {
+          soup.triangles.push_back({at(e, 0), at(e, 1), at(e, 2)});
+          soup.triangles.push_back({at(e, 0), at(e, 2), at(e, 3)});
+        }
+      }
+    }
+  });
+  if (soup.triangles.empty()) throw std::runtime_error(context + ": no surface elements");
+  return soup;
+}
+
+// One CAD patch: its exact surface and the fine mesh that guides the queries.
+struct CadReference::Patch {
+  const CadPatch* data = nullptr;
+  std::unique_ptr<GmshSurface> surface;
+  std::vector<Vec3> points;
+  std::unique_ptr<TriangleTree> tree;
+  BoundingBox box;
+};
+
+CadReference::CadReference(const std::string& path, double sampleSize, int threads)
+    : path_(path), threads_(threadCount(threads)) {
+  requireReadable(path);
+  const std::string context = "'" + path + "'";
+  loadCadFile(path);
+  double diagonal = 0.0;
+  gmshCall(context, [&] {
+    double x0, y0, z0, x1, y1, z1;
+    gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
+    diagonal = Vec3(x1 - x0, y1 - y0, z1 - z0).norm();
+  });
+  sampleSize_ = sampleSize > 0.0 ? sampleSize : diagonal / 200.0;
+  makeInitialMesh(path, sampleSize_);
+  model_ = gmshCall(context, [] { return extractModel(); });
+  for (const CadPatch& p : model_.patches) {
+    if (p.triangles.empty()) continue;
+    auto patch = std::make_unique<Patch>();
+    patch->data = &p;
+    patch->surface = gmshCall(context, [&] { return std::make_unique<GmshSurface>(p); });
+    for (const auto& n : p.nodes) {
+      patch->points.push_back(n.x);
+      patch->box.extend(n.x);
+    }
+    patch->tree = std::make_unique<TriangleTree>(patch->points, p.triangles);
+    patches_.push_back(std::move(patch));
+  }
+  if (patches_.empty()) throw std::runtime_error(context + ": no meshed surface");
+}
+
+CadReference::~CadReference() = default;
+
+std::size_t CadReference::fineTriangles() const {
+  std::size_t n = 0;
+  for (const auto& p : patches_) n += p->data->triangles.size();
+  return n;
+}
+
+SurfacePoint CadReference::closestPoint(const Vec3& p, const Vec2* /*hint*/) const {
+  // The fine mesh is within its chord error of the patches, far below half its
+  // size except on fillets smaller than that: every patch whose fine mesh comes
+  // within this margin of the nearest is projected exactly, the nearest wins.
+  const double margin = 0.5 * sampleSize_;
+  struct Candidate {
+    std::size_t patch;
+    double lower;
+  };
+  thread_local std::vector<Candidate> order;
+  thread_local std::vector<std::pair<std::size_t, TriangleTree::Hit>> hits;
+  order.clear();
+  hits.clear();
+  for (std::size_t i = 0; i < patches_.size(); ++i) {
+    const BoundingBox& b = patches_[i]->box;
+    order.push_back({i, (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0).norm()});
+  }
+  std::sort(order.begin(), order.end(),
+            [](const Candidate& a, const Candidate& b) { return a.lower < b.lower; });
+  double best = std::numeric_limits<double>::infinity();
+  for (const Candidate& c : order) {
+    if (c.lower > best + margin) break;
+    const double bound = best + margin;
+    const TriangleTree::Hit hit = patches_[c.patch]->tree->closest(p, bound * bound);
+    if (hit.triangle < 0) continue;
+    best = std::min(best, std::sqrt(hit.squaredDistance));
+    hits.emplace_back(c.patch, hit);
+  }
+  SurfacePoint answer;
+  double answerD = std::numeric_limits<double>::infinity();
+  for (const auto& [i, hit] : hits) {
+    if (std::sqrt(hit.squaredDistance) > best + margin) continue;
+    const Patch& patch = *patches_[i];
+    const auto& uv = patch.data->cornerUV[hit.triangle];
+    const Vec2 hint =
+        hit.barycentric[0] * uv[0] + hit.barycentric[1] * uv[1] + hit.barycentric[2] * uv[2];
+    const SurfacePoint s = patch.surface->closestPoint(p, &hint);
+    const double d = (s.x - p).norm();
+    if (d < answerD) {
+      answerD = d;
+      answer = s;
+    }
+  }
+  return answer;
+}
+
+std::vector<WeightedPoint> CadReference::sample(std::size_t count) const {
+  // k^2 sub-triangles per fine triangle, k from its share of the total area.
+  struct Job {
+    std::size_t patch, triangle;
+    int k;
+    double area;
+    std::size_t first;
+  };
+  std::vector<Job> jobs;
+  double total = 0.0;
+  for (std::size_t i = 0; i < patches_.size(); ++i) {
+    const auto& pts = patches_[i]->points;
+    for (std::size_t t = 0; t < patches_[i]->data->triangles.size(); ++t) {
+      const auto& tri = patches_[i]->data->triangles[t];
+      const double a = 0.5 * (pts[tri[1]] - pts[tri[0]]).cross(pts[tri[2]] - pts[tri[0]]).norm();
+      jobs.push_back({i, t, 1, a, 0});
+      total += a;
+    }
+  }
+  std::size_t n = 0;
+  for (Job& j : jobs) {
+    j.k = std::max(1, static_cast<int>(std::ceil(
+                          std::sqrt(static_cast<double>(count) * j.area / std::max(total, 1e-300)))));
+    j.first = n;
+    n += static_cast<std::size_t>(j.k * j.k);
+  }
+  std::vector<WeightedPoint> out(n);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t j; (j = next.fetch_add(1)) < jobs.size();) {
+      const Job& job = jobs[j];
+      const Patch& patch = *patches_[job.patch];
+      const auto& tri = patch.data->triangles[job.triangle];
+      const auto& uv = patch.data->cornerUV[job.triangle];
+      const double w = job.area / (job.k * job.k);
+      std::size_t slot = job.first;
+      for (int a = 0; a < job.k; ++a)
+        for (int b = 0; a + b < job.k; ++b)
+          for (int up = 0; up < (a + b <= job.k - 2 ? 2 : 1); ++up) {
+            const double s = up ? 2.0 / 3.0 : 1.0 / 3.0;
+            const double u = (a + s) / job.k, v = (b + s) / job.k;
+            const Vec3 x = (1 - u - v) * patch.points[tri[0]] + u * patch.points[tri[1]] +
+                           v * patch.points[tri[2]];
+            const Vec2 hint = (1 - u - v) * uv[0] + u * uv[1] + v * uv[2];
+            out[slot++] = {patch.surface->closestPoint(x, &hint).x, w};
+          }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads_; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return out;
+}
+
+JudgeReference CadReference::reference() const {
+  JudgeReference r;
+  r.name = path_;
+  r.surface = this;
+  r.box = model_.box;
+  r.parameterHints = false;
+  r.sample = [this](std::size_t count) { return sample(count); };
+  return r;
+}
+
+}  // namespace remesh6d
