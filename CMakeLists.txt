@@ -16,16 +16,17 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
-# The core knows nothing of Gmsh: mesh, metric, geometry, remesh, initial, report.
+# The core knows nothing of Gmsh: mesh, metric, geometry, remesh, initial, report, judge.
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS
   src/mesh/*.cpp src/metric/*.cpp src/geometry/*.cpp src/geometry/analytic/*.cpp
-  src/remesh/*.cpp src/initial/*.cpp src/report/*.cpp src/pipeline/*.cpp)
+  src/remesh/*.cpp src/initial/*.cpp src/report/*.cpp src/pipeline/*.cpp src/judge/*.cpp)
 add_library(remesh6d_core STATIC ${CORE_SOURCES})
 target_include_directories(remesh6d_core PUBLIC src)
 target_link_libraries(remesh6d_core PUBLIC Eigen3::Eigen Threads::Threads)
 
-# Everything that talks to Gmsh.
-file(GLOB CAD_SOURCES CONFIGURE_DEPENDS src/cad/*.cpp)
+# Everything that talks to Gmsh (src/judge/cad: the stats command, which reads
+# meshes and CAD references through Gmsh).
+file(GLOB CAD_SOURCES CONFIGURE_DEPENDS src/cad/*.cpp src/judge/cad/*.cpp)
 add_library(remesh6d_cad STATIC ${CAD_SOURCES})
 target_include_directories(remesh6d_cad PUBLIC src ${GMSH_INCLUDE_DIR})
 target_link_libraries(remesh6d_cad PUBLIC remesh6d_core ${GMSH_LIBRARY})

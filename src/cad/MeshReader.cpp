@@ -48,7 +48,8 @@ TriangleSoup readTriangleMesh(const std::string& path) {
     std::vector<std::size_t> order(tags.size());
     for (std::size_t i = 0; i < tags.size(); ++i) order[i] = i;
     // Tag order: the soup does not depend on how Gmsh stores its entities.
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return tags[a] < tags[b]; });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return tags[a] < tags[b]; });
     for (std::size_t i : order) {
       if (index.count(tags[i])) continue;  // a node listed by two entities
       index.emplace(tags[i], static_cast<int>(soup.points.size()));
@@ -91,6 +92,10 @@ struct CadReference::Patch {
   std::vector<Vec3> points;
   std::unique_ptr<TriangleTree> tree;
   BoundingBox box;
+  // Bound on the fine mesh's distance to the patch (its chord error, measured):
+  // the patch can hold a point closer than d only if its fine mesh is within
+  // d + chord of the query.
+  double chord = 0.0;
 };
 
 CadReference::CadReference(const std::string& path, double sampleSize, int threads)
@@ -104,7 +109,7 @@ CadReference::CadReference(const std::string& path, double sampleSize, int threa
     gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
     diagonal = Vec3(x1 - x0, y1 - y0, z1 - z0).norm();
   });
-  sampleSize_ = sampleSize > 0.0 ? sampleSize : diagonal / 200.0;
+  sampleSize_ = sampleSize > 0.0 ? sampleSize : diagonal / 100.0;
   makeInitialMesh(path, sampleSize_);
   model_ = gmshCall(context, [] { return extractModel(); });
   for (const CadPatch& p : model_.patches) {
@@ -120,6 +125,36 @@ CadReference::CadReference(const std::string& path, double sampleSize, int threa
     patches_.push_back(std::move(patch));
   }
   if (patches_.empty()) throw std::runtime_error(context + ": no meshed surface");
+  measureChords();
+}
+
+void CadReference::measureChords() {
+  // The centroid of a fine triangle deviates from the patch by close to the
+  // triangle's largest deviation (8/9 of it on a sphere); 1.5 x plus a floor of
+  // rounding makes it a safe bound for the pruning.
+  std::atomic<std::size_t> next{0};
+  std::vector<double> chord(patches_.size(), 0.0);
+  auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < patches_.size();) {
+      const Patch& patch = *patches_[i];
+      for (std::size_t t = 0; t < patch.data->triangles.size(); ++t) {
+        const auto& tri = patch.data->triangles[t];
+        const auto& uv = patch.data->cornerUV[t];
+        const Vec3 c = (patch.points[tri[0]] + patch.points[tri[1]] + patch.points[tri[2]]) / 3.0;
+        const Vec2 hint = (uv[0] + uv[1] + uv[2]) / 3.0;
+        chord[i] = std::max(chord[i], (patch.surface->closestPoint(c, &hint).x - c).norm());
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads_; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  maxChord_ = 0.0;
+  for (std::size_t i = 0; i < patches_.size(); ++i) {
+    patches_[i]->chord = 1.5 * chord[i] + 1e-9 * model_.box.diagonal();
+    maxChord_ = std::max(maxChord_, patches_[i]->chord);
+  }
 }
 
 CadReference::~CadReference() = default;
@@ -131,41 +166,45 @@ std::size_t CadReference::fineTriangles() const {
 }
 
 SurfacePoint CadReference::closestPoint(const Vec3& p, const Vec2* /*hint*/) const {
-  // The fine mesh is within its chord error of the patches, far below half its
-  // size except on fillets smaller than that: every patch whose fine mesh comes
-  // within this margin of the nearest is projected exactly, the nearest wins.
-  const double margin = 0.5 * sampleSize_;
+  // Nearest fine-mesh points per patch (pruned by the patch boxes), then exact
+  // projections from them, nearest fine mesh first; a patch whose fine mesh is
+  // farther than the best exact distance plus its chord cannot win.
   struct Candidate {
     std::size_t patch;
-    double lower;
+    double distance;  // box lower bound, then fine-mesh distance
+    TriangleTree::Hit hit;
   };
   thread_local std::vector<Candidate> order;
-  thread_local std::vector<std::pair<std::size_t, TriangleTree::Hit>> hits;
+  thread_local std::vector<Candidate> hits;
   order.clear();
   hits.clear();
   for (std::size_t i = 0; i < patches_.size(); ++i) {
     const BoundingBox& b = patches_[i]->box;
-    order.push_back({i, (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0).norm()});
+    order.push_back({i, (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0).norm(), {}});
   }
   std::sort(order.begin(), order.end(),
-            [](const Candidate& a, const Candidate& b) { return a.lower < b.lower; });
+            [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
   double best = std::numeric_limits<double>::infinity();
   for (const Candidate& c : order) {
-    if (c.lower > best + margin) break;
-    const double bound = best + margin;
-    const TriangleTree::Hit hit = patches_[c.patch]->tree->closest(p, bound * bound);
-    if (hit.triangle < 0) continue;
-    best = std::min(best, std::sqrt(hit.squaredDistance));
-    hits.emplace_back(c.patch, hit);
+    const double bound = best + 2.0 * maxChord_;
+    if (c.distance > bound) break;
+    Candidate h = c;
+    h.hit = patches_[c.patch]->tree->closest(p, bound * bound);
+    if (h.hit.triangle < 0) continue;
+    h.distance = std::sqrt(h.hit.squaredDistance);
+    best = std::min(best, h.distance);
+    hits.push_back(h);
   }
+  std::sort(hits.begin(), hits.end(),
+            [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
   SurfacePoint answer;
   double answerD = std::numeric_limits<double>::infinity();
-  for (const auto& [i, hit] : hits) {
-    if (std::sqrt(hit.squaredDistance) > best + margin) continue;
-    const Patch& patch = *patches_[i];
-    const auto& uv = patch.data->cornerUV[hit.triangle];
+  for (const Candidate& c : hits) {
+    const Patch& patch = *patches_[c.patch];
+    if (c.distance - patch.chord > answerD) continue;
+    const auto& uv = patch.data->cornerUV[c.hit.triangle];
     const Vec2 hint =
-        hit.barycentric[0] * uv[0] + hit.barycentric[1] * uv[1] + hit.barycentric[2] * uv[2];
+        c.hit.barycentric[0] * uv[0] + c.hit.barycentric[1] * uv[1] + c.hit.barycentric[2] * uv[2];
     const SurfacePoint s = patch.surface->closestPoint(p, &hint);
     const double d = (s.x - p).norm();
     if (d < answerD) {
@@ -197,8 +236,8 @@ std::vector<WeightedPoint> CadReference::sample(std::size_t count) const {
   }
   std::size_t n = 0;
   for (Job& j : jobs) {
-    j.k = std::max(1, static_cast<int>(std::ceil(
-                          std::sqrt(static_cast<double>(count) * j.area / std::max(total, 1e-300)))));
+    j.k = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count) * j.area /
+                                                           std::max(total, 1e-300)))));
     j.first = n;
     n += static_cast<std::size_t>(j.k * j.k);
   }

@@ -27,8 +27,9 @@ TriangleSoup readTriangleMesh(const std::string& path);
 
 // A CAD file (STEP, IGES, BREP, .geo) as the exact reference of a mesh. Loads it
 // into a fresh model of the running GmshSession (which must outlive this object)
-// and meshes it finely with Gmsh (`sampleSize`, <= 0: diagonal / 200). The fine
-// mesh only guides: closest points are Newton projections on the CAD patches
+// and meshes it with Gmsh (`sampleSize`, <= 0: diagonal / 100: Gmsh meshes
+// 4x slower at diagonal / 200, and the exact projections do not need it). The
+// guide mesh only guides: closest points are Newton projections on the CAD patches
 // (GmshSurface) from the fine mesh's nearest triangles, and samples are fine-mesh
 // sub-triangle centroids projected on their patch.
 class CadReference : public Surface {
@@ -59,6 +60,8 @@ class CadReference : public Surface {
   int threads_ = 0;
   CadModelData model_;
   std::vector<std::unique_ptr<Patch>> patches_;
+  double maxChord_ = 0.0;
+  void measureChords();
 };
 
 }  // namespace remesh6d

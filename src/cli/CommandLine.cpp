@@ -274,7 +274,8 @@ CommandLine parseCommandLine(int argc, char** argv) {
 std::string helpText() {
   std::ostringstream s;
   s << "usage: remesh6d MODEL.(step|stp|iges|igs|brep|geo) [options]\n"
-       "       remesh6d --surface (f1|f2|f3|f4|sphere|torus) [options]\n\n"
+       "       remesh6d --surface (f1|f2|f3|f4|sphere|torus) [options]\n"
+       "       remesh6d stats MESH (--ref MODEL | --surface NAME) [options]   (remesh6d stats --help)\n\n"
        "Remeshes a CAD model or an analytic surface into a curvature-adapted anisotropic\n"
        "triangle mesh: isotropic in the 6D embedding (x, h s n(x)), stretched along low\n"
        "curvature in 3D. Exit status: 0 success, 1 mesh written but some patch below the\n"

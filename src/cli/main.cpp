@@ -11,6 +11,7 @@
 #include "cad/MshWriter.hpp"
 #include "cli/CommandLine.hpp"
 #include "cli/RunSummary.hpp"
+#include "judge/cad/StatsCommand.hpp"
 #include "geometry/analytic/AnalyticModel.hpp"
 #include "pipeline/AnalyticPipeline.hpp"
 
@@ -124,6 +125,7 @@ int runCad(const CommandLine& cl) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "stats") return runStatsCommand(argc, argv);
   try {
     const CommandLine cl = parseCommandLine(argc, argv);
     if (cl.help) {

@@ -20,8 +20,7 @@ std::vector<WeightedPoint> sampleParametric(const std::function<Vec3(const Vec2&
   std::vector<Vec3> corner((kBase + 1) * (kBase + 1));
   auto at = [&](int i, int j) -> Vec3& { return corner[j * (kBase + 1) + i]; };
   for (int j = 0; j <= kBase; ++j)
-    for (int i = 0; i <= kBase; ++i)
-      at(i, j) = eval(uvMin + Vec2(i * cell[0], j * cell[1]));
+    for (int i = 0; i <= kBase; ++i) at(i, j) = eval(uvMin + Vec2(i * cell[0], j * cell[1]));
   // Area of a (near planar) quad = half the norm of its diagonals' cross product.
   double area = 0.0;
   for (int j = 0; j < kBase; ++j)
@@ -45,7 +44,8 @@ std::vector<WeightedPoint> sampleParametric(const std::function<Vec3(const Vec2&
   double spacing = std::sqrt(area / static_cast<double>(count));
   for (int pass = 0; pass < 8; ++pass) {
     double total = 0.0;
-    for (const Vec2& l : sides) total += double(divisions(l[0], spacing)) * divisions(l[1], spacing);
+    for (const Vec2& l : sides)
+      total += double(divisions(l[0], spacing)) * divisions(l[1], spacing);
     if (total <= 1.25 * static_cast<double>(count)) break;
     spacing *= std::sqrt(total / static_cast<double>(count));
   }

@@ -35,9 +35,13 @@ std::string num(double v) {
   return s.str();
 }
 
-std::string vec(const Vec3& v) { return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]"; }
+std::string vec(const Vec3& v) {
+  return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
+}
 
-double relative(double value, double diagonal) { return diagonal > 0.0 ? value / diagonal : 0.0; }
+double relative(double value, double diagonal) {
+  return diagonal > 0.0 ? value / diagonal : 0.0;
+}
 
 // Appends "key": value pairs with the commas and the indentation of one object.
 class Object {
@@ -178,15 +182,15 @@ void printJudgeSummary(std::ostream& out, const JudgeFigures& f, const std::stri
   const TopologyFigures& t = f.topology;
   const auto flags = out.flags();
   const auto precision = out.precision();
-  out << "Info    : " << mesh << " against " << f.reference << " (diagonal "
-      << std::setprecision(6) << f.diagonal << ")\n";
+  out << "Info    : " << mesh << " against " << f.reference << " (diagonal " << std::setprecision(6)
+      << f.diagonal << ")\n";
   out << "Info    : " << t.triangles << " triangles, " << t.vertices << " vertices, " << t.edges
       << " edges, " << t.components << " component(s), Euler characteristic "
       << t.eulerCharacteristic << "\n";
   out << "Info    : " << t.boundaryEdges << " boundary edges, " << t.nonManifoldEdges
-      << " non-manifold edges, " << t.misorientedEdges << " misoriented edges, "
-      << t.duplicateNodes << " duplicate nodes, " << t.degenerateTriangles
-      << " degenerate triangles, " << t.unusedVertices << " unused vertices\n";
+      << " non-manifold edges, " << t.misorientedEdges << " misoriented edges, " << t.duplicateNodes
+      << " duplicate nodes, " << t.degenerateTriangles << " degenerate triangles, "
+      << t.unusedVertices << " unused vertices\n";
   out << std::scientific << std::setprecision(3);
   out << "Info    : Hausdorff " << f.hausdorff << " (" << relative(f.hausdorff, f.diagonal)
       << " of diagonal)\n";
@@ -207,10 +211,10 @@ void printJudgeSummary(std::ostream& out, const JudgeFigures& f, const std::stri
     for (long c : f.angle6DHistogram) out << " " << c;
     out << "\n";
     if (f.hasLengths)
-      out << std::setprecision(3) << "Info    : 6D edge length / L: min " << f.lengthMin
-          << ", 5% " << f.lengthP05 << ", median " << f.lengthMedian << ", 95% " << f.lengthP95
-          << ", max " << f.lengthMax << "; " << std::setprecision(1)
-          << 100.0 * f.lengthFractionInRange << "% in [0.5, 1.5]\n";
+      out << std::setprecision(3) << "Info    : 6D edge length / L: min " << f.lengthMin << ", 5% "
+          << f.lengthP05 << ", median " << f.lengthMedian << ", 95% " << f.lengthP95 << ", max "
+          << f.lengthMax << "; " << std::setprecision(1) << 100.0 * f.lengthFractionInRange
+          << "% in [0.5, 1.5]\n";
   }
   out << std::setprecision(2) << "Info    : judged in " << f.seconds << " s\n";
   out.flags(flags);

@@ -118,8 +118,8 @@ class MeshToSurface {
     *x = a * mesh_.points[tri[0]] + b * mesh_.points[tri[1]] + c * mesh_.points[tri[2]];
     if (!ref_.parameterHints) return ref_.surface->closestPoint(*x, nullptr);
     const Surface& s = *ref_.surface;
-    const Vec2 ab = s.blendParameters(vertex_[tri[0]].uv, vertex_[tri[1]].uv,
-                                      a + b > 0.0 ? b / (a + b) : 0.0);
+    const Vec2 ab =
+        s.blendParameters(vertex_[tri[0]].uv, vertex_[tri[1]].uv, a + b > 0.0 ? b / (a + b) : 0.0);
     const Vec2 hint = s.blendParameters(ab, vertex_[tri[2]].uv, c);
     return s.closestPoint(*x, &hint);
   }
@@ -147,8 +147,10 @@ class MeshToSurface {
   // tiny fraction of the triangle size.
   double refine(std::size_t t, double* b, double* c, double d) const {
     static const double dirs[6][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, -1}, {-1, 1}};
+    // Stop at 1e-4 of the triangle: the distance is flat to second order at its
+    // maximum, so the error left is ~1e-8 of the triangle's curvature term.
     double step = 0.5 / k_;
-    for (int evals = 0; step > 1e-7 && evals < 400;) {
+    for (int evals = 0; step > 1e-4 && evals < 200;) {
       bool improved = false;
       for (const auto& dir : dirs) {
         double nb = std::max(0.0, *b + step * dir[0]), nc = std::max(0.0, *c + step * dir[1]);
@@ -253,12 +255,28 @@ TopologyFigures meshTopology(const TriangleSoup& mesh) {
   return f;
 }
 
+TriangleSoup soupOf(const TriMesh& mesh) {
+  TriangleSoup soup;
+  std::vector<int> index(static_cast<std::size_t>(mesh.vertexSlots()), -1);
+  for (TriMesh::Index v = 0; v < mesh.vertexSlots(); ++v)
+    if (mesh.vertexAlive(v)) {
+      index[v] = static_cast<int>(soup.points.size());
+      soup.points.push_back(mesh.position(v));
+    }
+  for (TriMesh::Index f = 0; f < mesh.faceSlots(); ++f)
+    if (mesh.faceAlive(f)) {
+      const auto t = mesh.faceVertices(f);
+      soup.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
+    }
+  return soup;
+}
+
 std::vector<WeightedPoint> sampleTriangles(const TriangleSoup& mesh, std::size_t count) {
   double area = 0.0;
   for (const auto& t : mesh.triangles)
-    area += 0.5 * (mesh.points[t[1]] - mesh.points[t[0]])
-                      .cross(mesh.points[t[2]] - mesh.points[t[0]])
-                      .norm();
+    area +=
+        0.5 *
+        (mesh.points[t[1]] - mesh.points[t[0]]).cross(mesh.points[t[2]] - mesh.points[t[0]]).norm();
   std::vector<WeightedPoint> out;
   if (area <= 0.0) return out;
   out.reserve(count + 4 * mesh.triangles.size());
@@ -266,8 +284,8 @@ std::vector<WeightedPoint> sampleTriangles(const TriangleSoup& mesh, std::size_t
     const Vec3 &a = mesh.points[t[0]], &b = mesh.points[t[1]], &c = mesh.points[t[2]];
     const double ta = 0.5 * (b - a).cross(c - a).norm();
     // k^2 sub-triangles with k from the triangle's share of the count.
-    const int k = std::max(
-        1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count) * ta / area))));
+    const int k =
+        std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count) * ta / area))));
     const double w = ta / (k * k);
     for (int i = 0; i < k; ++i)
       for (int j = 0; i + j < k; ++j) {
@@ -287,8 +305,7 @@ JudgeFigures judgeMesh(const TriangleSoup& mesh, const JudgeReference& reference
   for (const auto& t : mesh.triangles)
     for (int v : t)
       if (v < 0 || static_cast<std::size_t>(v) >= mesh.points.size())
-        throw std::invalid_argument("judge: triangle index " + std::to_string(v) +
-                                    " out of range");
+        throw std::invalid_argument("judge: triangle index " + std::to_string(v) + " out of range");
   const auto start = std::chrono::steady_clock::now();
   const int threads = threadCount(options.threads);
   JudgeFigures f;
@@ -347,10 +364,10 @@ JudgeFigures judgeMesh(const TriangleSoup& mesh, const JudgeReference& reference
     const double gridMax = *std::max_element(triMax.begin(), triMax.end());
     std::vector<std::size_t> candidates;
     for (std::size_t t = 0; t < nt; ++t)
-      if (gridMax > 0.0 && triMax[t] >= 0.8 * gridMax) candidates.push_back(t);
-    // Grid maxima are within ~1/k^2 of the true ones: the true maximum is among
-    // the top few thousand, whatever the mesh size.
-    constexpr std::size_t kMaxRefined = 4096;
+      if (gridMax > 0.0 && triMax[t] >= 0.9 * gridMax) candidates.push_back(t);
+    // Grid maxima are within a few 1/k^2 of the true ones: the true maximum lies
+    // in one of the triangles with the largest grid maxima, whatever the mesh size.
+    constexpr std::size_t kMaxRefined = 512;
     if (candidates.size() > kMaxRefined) {
       std::nth_element(candidates.begin(), candidates.begin() + kMaxRefined, candidates.end(),
                        [&](std::size_t a, std::size_t b) { return triMax[a] > triMax[b]; });
@@ -362,8 +379,8 @@ JudgeFigures judgeMesh(const TriangleSoup& mesh, const JudgeReference& reference
       double b = triWhere[t][0], c = triWhere[t][1];
       const double d = m2s.refine(t, &b, &c, triMax[t]);
       const auto& tri = mesh.triangles[t];
-      const Vec3 x = (1 - b - c) * mesh.points[tri[0]] + b * mesh.points[tri[1]] +
-                     c * mesh.points[tri[2]];
+      const Vec3 x =
+          (1 - b - c) * mesh.points[tri[0]] + b * mesh.points[tri[1]] + c * mesh.points[tri[2]];
       if (d > refined[w].max) {
         refined[w].max = d;
         refined[w].where = x;
@@ -394,10 +411,9 @@ JudgeFigures judgeMesh(const TriangleSoup& mesh, const JudgeReference& reference
 
   // ---- Surface to mesh ----
   if (reference.sample && nt > 0) {
-    const std::size_t count =
-        options.surfaceSamples > 0
-            ? options.surfaceSamples
-            : std::clamp<std::size_t>(16 * nt, 200000, 4000000);
+    const std::size_t count = options.surfaceSamples > 0
+                                  ? options.surfaceSamples
+                                  : std::clamp<std::size_t>(16 * nt, 200000, 4000000);
     const std::vector<WeightedPoint> samples = reference.sample(count);
     const TriangleTree tree(mesh.points, mesh.triangles);
     std::vector<DistanceSum> back(threads);

@@ -10,6 +10,7 @@
 
 #include "geometry/Surface.hpp"
 #include "initial/TriangleSoup.hpp"
+#include "mesh/TriMesh.hpp"
 
 namespace remesh6d {
 
@@ -50,16 +51,16 @@ struct JudgeOptions {
 };
 
 struct TopologyFigures {
-  long vertices = 0;         // points used by at least one triangle
-  long unusedVertices = 0;   // points no triangle uses
+  long vertices = 0;        // points used by at least one triangle
+  long unusedVertices = 0;  // points no triangle uses
   long triangles = 0;
   long degenerateTriangles = 0;  // a repeated vertex index or zero area
   long edges = 0;
-  long boundaryEdges = 0;       // used by one triangle
-  long nonManifoldEdges = 0;    // used by three or more triangles
-  long misorientedEdges = 0;    // two triangles traverse it the same way
-  long duplicateNodes = 0;      // points within 1e-12 * diagonal of an earlier one
-  long components = 0;          // edge-connected sets of triangles
+  long boundaryEdges = 0;        // used by one triangle
+  long nonManifoldEdges = 0;     // used by three or more triangles
+  long misorientedEdges = 0;     // two triangles traverse it the same way
+  long duplicateNodes = 0;       // points within 1e-12 * diagonal of an earlier one
+  long components = 0;           // edge-connected sets of triangles
   long eulerCharacteristic = 0;  // V - E + F over the used vertices
 };
 
@@ -74,10 +75,10 @@ struct DistanceFigures {
 
 struct JudgeFigures {
   std::string reference;
-  double diagonal = 0.0;        // of the reference's bounding box
-  double meanDimension = 0.0;   // h of Section 4.1, for the 6D figures
+  double diagonal = 0.0;       // of the reference's bounding box
+  double meanDimension = 0.0;  // h of Section 4.1, for the 6D figures
   double meshArea = 0.0;
-  double referenceArea = 0.0;   // sum of the surface samples' weights
+  double referenceArea = 0.0;  // sum of the surface samples' weights
   TopologyFigures topology;
 
   DistanceFigures meshToSurface;  // samples on the triangles -> closest surface point
@@ -86,7 +87,7 @@ struct JudgeFigures {
 
   // Triangle normal against the exact normal at the closest point of its centroid.
   double normalMaxDeg = 0.0, normalMeanDeg = 0.0;
-  long inverted = 0;               // deviation above inversionAngleDeg (or zero area)
+  long inverted = 0;                    // deviation above inversionAngleDeg (or zero area)
   double normalMaxUnorientedDeg = 0.0;  // min(a, 180 - a): for tools orienting otherwise
 
   double angleMinDeg = 0.0, angleMeanMinDeg = 0.0, angleMaxDeg = 0.0;  // 3D
@@ -111,6 +112,10 @@ TopologyFigures meshTopology(const TriangleSoup& mesh);
 // has a triangle index out of range.
 JudgeFigures judgeMesh(const TriangleSoup& mesh, const JudgeReference& reference,
                        const JudgeOptions& options = {});
+
+// The alive faces of a remeshed patch as a soup (alive vertices renumbered in
+// slot order): how a remesh run's --report judges its own result.
+TriangleSoup soupOf(const TriMesh& mesh);
 
 // Area-uniform samples of a triangle soup (sub-triangle centroids): a sampler for
 // a mesh used as the reference of itself or of another mesh.

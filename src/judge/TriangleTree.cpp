@@ -127,7 +127,8 @@ TriangleTree::Hit TriangleTree::closest(const Vec3& p, double bound2) const {
     if (n.count > 0) {
       for (int i = n.first; i < n.first + n.count; ++i) {
         const auto& t = triangles_[order_[i]];
-        const TrianglePoint q = closestPointOnTriangle(p, points_[t[0]], points_[t[1]], points_[t[2]]);
+        const TrianglePoint q =
+            closestPointOnTriangle(p, points_[t[0]], points_[t[1]], points_[t[2]]);
         const double d2 = (q.x - p).squaredNorm();
         if (d2 < hit.squaredDistance) {
           hit.squaredDistance = d2;

@@ -35,8 +35,7 @@ class TriangleTree {
   TriangleTree(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles);
 
   // Closest triangle point to p among those closer than sqrt(bound2).
-  Hit closest(const Vec3& p,
-              double bound2 = std::numeric_limits<double>::infinity()) const;
+  Hit closest(const Vec3& p, double bound2 = std::numeric_limits<double>::infinity()) const;
 
   BoundingBox box() const;
   bool empty() const { return nodes_.empty(); }
