@@ -146,7 +146,8 @@ void reverse(CadPatch& patch) {
 }
 
 CadPatch extractPatch(int tag,
-                      const std::unordered_map<std::size_t, std::pair<int, int>>& nodeEntity) {
+                      const std::unordered_map<std::size_t, std::pair<int, int>>& nodeEntity,
+                      const std::unordered_map<std::size_t, double>& nodeParam) {
   CadPatch patch;
   patch.tag = tag;
   std::vector<double> mn, mx;
@@ -161,7 +162,13 @@ CadPatch extractPatch(int tag,
 
   std::vector<std::size_t> ids;
   std::vector<double> xyz, uv;
+  // Boundary nodes come reparametrized on this surface by Gmsh. (Mapping them
+  // ourselves with reparametrizeOnSurface was tried: it silences Gmsh's
+  // "Failed to compute parameters of node" warnings on seams, but gave worse uv
+  // on the filleted box, and conformChain then kept 101 nodes it could not
+  // collapse. Left for later, see the report.)
   gmsh::model::mesh::getNodes(ids, xyz, uv, 2, tag, true, true);
+  (void)nodeParam;
   std::unordered_map<std::size_t, int> local;
   local.reserve(ids.size());
   std::vector<char> ambiguous;
@@ -308,6 +315,7 @@ CadModelData extractModel() {
   std::map<int, const CadPoint*> pointByTag;
   for (const auto& p : model.points) pointByTag[p.tag] = &p;
   std::unordered_map<std::size_t, std::pair<int, int>> nodeEntity;
+  std::unordered_map<std::size_t, double> nodeParam;  // t of curve nodes
   for (const auto& p : model.points)
     if (p.node) nodeEntity[p.node] = {0, p.tag};
 
@@ -315,12 +323,17 @@ CadModelData extractModel() {
   gmsh::model::getEntities(entities, 1);
   for (const auto& [dim, tag] : entities) {
     model.curves.push_back(extractCurve(tag, pointByTag));
-    for (std::size_t n : model.curves.back().nodes) nodeEntity.emplace(n, std::make_pair(1, tag));
+    const CadCurve& c = model.curves.back();
+    for (std::size_t k = 0; k < c.nodes.size(); ++k) {
+      nodeEntity.emplace(c.nodes[k], std::make_pair(1, tag));
+      nodeParam.emplace(c.nodes[k], c.t[k]);
+    }
   }
   gmsh::model::getEntities(entities, 3);
   for (const auto& dt : entities) model.volumes.push_back(dt.second);
   gmsh::model::getEntities(entities, 2);
-  for (const auto& [dim, tag] : entities) model.patches.push_back(extractPatch(tag, nodeEntity));
+  for (const auto& [dim, tag] : entities)
+    model.patches.push_back(extractPatch(tag, nodeEntity, nodeParam));
   orientVolumes(model);
   return model;
 }

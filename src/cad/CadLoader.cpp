@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <stdexcept>
 
 #include "cad/GmshSession.hpp"
@@ -26,9 +27,13 @@ bool isIges(const std::string& ext) {
 // (empty when none), restoring the option afterwards.
 template <class Fn>
 std::string withErrorsLogged(Fn&& fn) {
-  double abortOnError = 2;
+  double abortOnError = 2, terminal = 0;
   gmsh::option::getNumber("General.AbortOnError", abortOnError);
+  gmsh::option::getNumber("General.Terminal", terminal);
   gmsh::option::setNumber("General.AbortOnError", 0);
+  // Gmsh's own "Error" lines would come on top of our one-line error: capture
+  // everything, and echo all but the errors when the terminal was on.
+  gmsh::option::setNumber("General.Terminal", 0);
   gmsh::logger::start();
   std::string error;
   try {
@@ -40,11 +45,16 @@ std::string withErrorsLogged(Fn&& fn) {
   gmsh::logger::get(log);
   gmsh::logger::stop();
   gmsh::option::setNumber("General.AbortOnError", abortOnError);
-  for (const std::string& line : log)
-    if (error.empty() && line.rfind("Error", 0) == 0) {
+  gmsh::option::setNumber("General.Terminal", terminal);
+  for (const std::string& line : log) {
+    if (line.rfind("Error", 0) == 0) {
       const auto colon = line.find(':');
-      error = firstLine(colon == std::string::npos ? line : line.substr(colon + 1));
+      if (error.empty())
+        error = firstLine(colon == std::string::npos ? line : line.substr(colon + 1));
+    } else if (terminal > 0) {
+      (line.rfind("Warning", 0) == 0 ? std::cerr : std::cout) << line << "\n";
     }
+  }
   return error;
 }
 

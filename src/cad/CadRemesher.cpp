@@ -122,6 +122,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
 
   RemeshOptions used = ro;
   used.scale = model.box.meanDimension();
+  if (used.minEdgeLength <= 0.0) used.minEdgeLength = 1e-5 * model.box.diagonal();
   if (used.targetLength <= 0.0 && options.relativeSize > 0.0)
     used.targetLength = options.relativeSize * model.box.diagonal();
   if (used.targetLength <= 0.0) {
@@ -172,6 +173,17 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
                               [&] { return resampleCurve(curve, sidePtrs, nodes, used); });
     });
     long curveNodes = 0;
+    // Two nodes at one place would be two Gmsh nodes at one place (gmsh -check:
+    // "Vertex already exists"): drop the inner one of any zero-length edge.
+    const double tiny = 1e-12 * model.box.diagonal();
+    for (auto& nodes : resampled)
+      for (std::size_t k = 1; k + 1 < nodes.size();) {
+        if ((nodes[k].x - nodes[k - 1].x).norm() <= tiny ||
+            (nodes[k].x - nodes[k + 1].x).norm() <= tiny)
+          nodes.erase(nodes.begin() + static_cast<std::ptrdiff_t>(k));
+        else
+          ++k;
+      }
     for (std::size_t i = 0; i < model.curves.size(); ++i)
       if (!resampled[i].empty()) {
         curveNodes += static_cast<long>(resampled[i].size());
@@ -201,6 +213,19 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
           if (std::any_of(target.begin(), target.end(),
                           [&](const CurveNode& m) { return m.x == n.x; }))
             continue;
+          // A target node a hair away from the kept one (a resampled node next
+          // to an old node) would become a second Gmsh node at the same place:
+          // the kept node takes its place instead.
+          const auto near =
+              std::find_if(target.begin() + 1, target.end() - 1, [&](const CurveNode& m) {
+                return (m.x - n.x).norm() <= 1e-9 * model.box.diagonal();
+              });
+          if (near != target.end() - 1) {
+            *near = n;
+            kept[i] += 1;
+            changed = true;
+            continue;
+          }
           const auto at = std::upper_bound(target.begin() + 1, target.end() - 1, n.t,
                                            [](double v, const CurveNode& m) { return v < m.t; });
           target.insert(at, n);

@@ -178,13 +178,24 @@ const std::vector<OptionSpec>& options() {
        "CAD: also mesh every closed volume with tetrahedra (Gmsh)",
        "off",
        [](CommandLine& c, const std::string&) { c.volume = true; }},
-      {{"--occ-fix-degenerated"}, "", "CAD: Geometry.OCCFixDegenerated at import", "off",
+      {{"--occ-fix-degenerated"},
+       "",
+       "CAD: Geometry.OCCFixDegenerated at import",
+       "off",
        [](CommandLine& c, const std::string&) { c.fixDegenerated = true; }},
-      {{"--occ-fix-small-edges"}, "", "CAD: Geometry.OCCFixSmallEdges at import", "off",
+      {{"--occ-fix-small-edges"},
+       "",
+       "CAD: Geometry.OCCFixSmallEdges at import",
+       "off",
        [](CommandLine& c, const std::string&) { c.fixSmallEdges = true; }},
-      {{"--occ-fix-small-faces"}, "", "CAD: Geometry.OCCFixSmallFaces at import", "off",
+      {{"--occ-fix-small-faces"},
+       "",
+       "CAD: Geometry.OCCFixSmallFaces at import",
+       "off",
        [](CommandLine& c, const std::string&) { c.fixSmallFaces = true; }},
-      {{"--occ-sew-faces"}, "WHEN", "CAD: Geometry.OCCSewFaces: auto (IGES with >1 face), on, off",
+      {{"--occ-sew-faces"},
+       "WHEN",
+       "CAD: Geometry.OCCSewFaces: auto (IGES with >1 face), on, off",
        "auto",
        [](CommandLine& c, const std::string& v) {
          if (v != "auto" && v != "on" && v != "off") bad("--occ-sew-faces", "auto, on or off", v);
@@ -275,7 +286,8 @@ std::string helpText() {
   std::ostringstream s;
   s << "usage: remesh6d MODEL.(step|stp|iges|igs|brep|geo) [options]\n"
        "       remesh6d --surface (f1|f2|f3|f4|sphere|torus) [options]\n"
-       "       remesh6d stats MESH (--ref MODEL | --surface NAME) [options]   (remesh6d stats --help)\n\n"
+       "       remesh6d stats MESH (--ref MODEL | --surface NAME) [options]   (remesh6d stats "
+       "--help)\n\n"
        "Remeshes a CAD model or an analytic surface into a curvature-adapted anisotropic\n"
        "triangle mesh: isotropic in the 6D embedding (x, h s n(x)), stretched along low\n"
        "curvature in 3D. Exit status: 0 success, 1 mesh written but some patch below the\n"

@@ -24,8 +24,8 @@ void printSummary(std::ostream& out, const RunSummary& s) {
   out << std::setprecision(3) << "Info    : 6D edge length / L: min " << q.lengthMin;
   if (s.lengthPercentiles)
     out << ", 5% " << q.lengthP05 << ", median " << q.lengthMedian << ", 95% " << q.lengthP95;
-  out << ", max " << q.lengthMax << "; " << std::setprecision(1)
-      << 100.0 * q.lengthFractionInRange << "% in [0.5, 1.5]\n";
+  out << ", max " << q.lengthMax << "; " << std::setprecision(1) << 100.0 * q.lengthFractionInRange
+      << "% in [0.5, 1.5]\n";
   out << "Info    : " << s.stats.flips << " flips, " << s.stats.splits << " splits, "
       << s.stats.collapses << " collapses, " << s.stats.moves << " moves";
   if (s.stats.flipGuardHits > 0) out << ", flip guard hit " << s.stats.flipGuardHits << " times";

@@ -11,8 +11,8 @@
 #include "cad/MshWriter.hpp"
 #include "cli/CommandLine.hpp"
 #include "cli/RunSummary.hpp"
-#include "judge/cad/StatsCommand.hpp"
 #include "geometry/analytic/AnalyticModel.hpp"
+#include "judge/cad/StatsCommand.hpp"
 #include "pipeline/AnalyticPipeline.hpp"
 
 using namespace remesh6d;
@@ -111,10 +111,10 @@ int runCad(const CommandLine& cl) {
     inRange += p.quality.lengthFractionInRange * static_cast<double>(p.quality.edges);
   }
   if (q.edges > 0) q.lengthFractionInRange = inRange / static_cast<double>(q.edges);
-  s.phaseSeconds = {{"load", r.loadSeconds},        {"initial", r.initialMeshSeconds},
-                    {"extract", r.extractSeconds},  {"curves", r.curveSeconds},
-                    {"patches", r.patchSeconds},    {"stitch", r.stitchSeconds},
-                    {"volume", r.volumeSeconds},    {"write", r.writeSeconds}};
+  s.phaseSeconds = {{"load", r.loadSeconds},       {"initial", r.initialMeshSeconds},
+                    {"extract", r.extractSeconds}, {"curves", r.curveSeconds},
+                    {"patches", r.patchSeconds},   {"stitch", r.stitchSeconds},
+                    {"volume", r.volumeSeconds},   {"write", r.writeSeconds}};
   for (int tag : r.degraded) s.degraded.push_back("surface " + std::to_string(tag));
   s.qualityReached = r.degraded.empty();
   if (cl.verbosity >= 1) printSummary(std::cout, s);

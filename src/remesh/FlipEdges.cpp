@@ -50,14 +50,18 @@ void PatchRemesher::flipEdges() {
         const double after = std::min(minAngle(c, d, y), minAngle(d, c, x));
         // A quality flip may not make an edge that SAMPLING would split again: on
         // a curved patch that would undo the split that made c or d, forever.
-        conditionB =
-            after > before + kAngleGain && length(c, d) <= std::max(longLength_, length(x, y));
+        conditionB = after > before + kAngleGain;
+        if (conditionB && length(c, d) > std::max(longLength_, length(x, y))) {
+          conditionB = false;
+          ++stats_.flipRefusedLength;
+        }
       }
       if (!conditionA && !conditionB) continue;
 
       // The flip keeps the face slots: f becomes cdb and g becomes dca.
       const bool flippable = mesh_.canFlip(h) && !isInverted(c, d, y) && !isInverted(d, c, x);
       if (!flippable) {
+        ++stats_.flipDeferred;
         deferred_.emplace_back(a, b);
         continue;
       }

@@ -1,6 +1,7 @@
 // Local operations of Section 4.3 with their geometric checks: vertex insertion
 // on an edge and edge collapse, each followed by FLIPEDGES on the link edges; the
 // inverted-face test of Section 4.1 and the 6D quality measures they rely on.
+#include <algorithm>
 #include <cmath>
 
 #include "remesh/PatchRemesher.hpp"
@@ -70,6 +71,8 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   if (mesh_.isLockedEdge(h)) return TriMesh::kInvalid;
   const auto& va = mesh_.vertex(mesh_.from(h));
   const auto& vb = mesh_.vertex(mesh_.to(h));
+  if ((va.x - vb.x).squaredNorm() < 4.0 * options_.minEdgeLength * options_.minEdgeLength)
+    return TriMesh::kInvalid;
   const Vec2 hint = surface_.blendParameters(va.uv, vb.uv, 0.5);
   const SurfacePoint q = surface_.closestPoint(0.5 * (va.x + vb.x), &hint);
   // On a crude mesh the snapped point can turn a new face over; FLIPEDGES would
@@ -83,8 +86,10 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
     const auto& r = mesh_.vertex(mesh_.to(e));
     const auto& c = mesh_.vertex(mesh_.from(TriMesh::prev(e)));
     if (isInvertedAt(p.x, p.uv, q.x, q.uv, c.x, c.uv) ||
-        isInvertedAt(q.x, q.uv, r.x, r.uv, c.x, c.uv))
+        isInvertedAt(q.x, q.uv, r.x, r.uv, c.x, c.uv)) {
+      ++stats_.splitRefusedInverted;
       return TriMesh::kInvalid;
+    }
   }
   const Index v = mesh_.split(h, TriMesh::makeVertex(q.x, q.n, q.uv));
   if (v == TriMesh::kInvalid) return v;
@@ -95,31 +100,63 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   return v;
 }
 
-bool PatchRemesher::collapseOnto(Index h, double maxLength) {
+double PatchRemesher::collapseQuality(Index h, double maxLength) {
   const Index a = mesh_.from(h), b = mesh_.to(h);
-  if (mesh_.isLocked(a) || !mesh_.canCollapse(h)) return false;
+  if (mesh_.isLocked(a) || !mesh_.canCollapse(h)) {
+    ++stats_.collapseRefusedTopology;
+    return -1.0;
+  }
+  const Index f = TriMesh::face(h);
+  const Index g = mesh_.opposite(h);
+  const Index gf = g == TriMesh::kInvalid ? TriMesh::kInvalid : TriMesh::face(g);
+  const auto& vb = mesh_.vertex(b);
+  // The faces of a that survive, with a replaced by b: no long edge; their worst angle.
+  double worst = kPi;
+  bool tooLong = false;
+  mesh_.forEachOutgoing(a, [&](Index e) {
+    const Index fe = TriMesh::face(e);
+    if (tooLong || fe == f || fe == gf) return;
+    const Index p = mesh_.to(e), r = mesh_.from(TriMesh::prev(e));
+    const Vec3 &pp = mesh_.position(p), &pr = mesh_.position(r);
+    const Vec3 &np = mesh_.normal(p), &nr = mesh_.normal(r);
+    if (metric_.length(vb.x, vb.n, pp, np) > maxLength ||
+        metric_.length(vb.x, vb.n, pr, nr) > maxLength) {
+      tooLong = true;
+      return;
+    }
+    worst = std::min(worst, metric_.minAngle(vb.x, vb.n, pp, np, pr, nr));
+  });
+  if (tooLong) {
+    ++stats_.collapseRefusedLength;
+    return -1.0;
+  }
+  return worst;
+}
+
+bool PatchRemesher::collapseOnto(Index h) {
+  const Index a = mesh_.from(h), b = mesh_.to(h);
   const Index f = TriMesh::face(h);
   const Index g = mesh_.opposite(h);
   const Index gf = g == TriMesh::kInvalid ? TriMesh::kInvalid : TriMesh::face(g);
   const auto& vb = mesh_.vertex(b);
 
-  // The faces of a that survive, with a replaced by b: no long edge, no inversion.
+  // The faces of a that survive, with a replaced by b, must not be inverted.
   ring_.clear();
   mesh_.forEachOutgoing(a, [&](Index e) { ring_.push_back(e); });
   for (Index e : ring_) {
     const Index fe = TriMesh::face(e);
     if (fe == f || fe == gf) continue;
-    for (const Index p : {mesh_.to(e), mesh_.from(TriMesh::prev(e))})
-      if (metric_.length(vb.x, vb.n, mesh_.position(p), mesh_.normal(p)) > maxLength) return false;
-  }
-  for (Index e : ring_) {
-    const Index fe = TriMesh::face(e);
-    if (fe == f || fe == gf) continue;
     const auto& vp = mesh_.vertex(mesh_.to(e));
     const auto& vr = mesh_.vertex(mesh_.from(TriMesh::prev(e)));
-    if (isInvertedAt(vb.x, vb.uv, vp.x, vp.uv, vr.x, vr.uv)) return false;
+    if (isInvertedAt(vb.x, vb.uv, vp.x, vp.uv, vr.x, vr.uv)) {
+      ++stats_.collapseRefusedInverted;
+      return false;
+    }
   }
-  if (mesh_.collapse(h) == TriMesh::kInvalid) return false;
+  if (mesh_.collapse(h) == TriMesh::kInvalid) {
+    ++stats_.collapseRefusedFold;
+    return false;
+  }
   ++stats_.collapses;
   // a's surviving faces (now b's) were just found not inverted; b's own are unchanged.
   for (const Index e : ring_)
@@ -131,10 +168,12 @@ bool PatchRemesher::collapseOnto(Index h, double maxLength) {
 
 bool PatchRemesher::collapseEdge(Index h, double maxLength) {
   if (mesh_.isLockedEdge(h)) return false;
-  const Index a = mesh_.from(h), b = mesh_.to(h);
-  if (collapseOnto(h, maxLength)) return true;
-  const Index back = mesh_.findHalfedge(b, a);
-  return back != TriMesh::kInvalid && collapseOnto(back, maxLength);
+  // The first endpoint for which no face inverts stays (Section 4.3). Keeping the
+  // one with the better surviving faces instead was measured: no better overall
+  // (f3 and f4 at s = 5 worse, f4 at s = 1 better), so the paper's rule stays.
+  for (const Index e : {h, mesh_.opposite(h)})
+    if (collapseQuality(e, maxLength) >= 0.0 && collapseOnto(e)) return true;
+  return false;
 }
 
 }  // namespace remesh6d

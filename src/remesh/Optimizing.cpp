@@ -6,6 +6,7 @@
 //       for k in 1..K: smooth all vertices
 //       collapse edges for removing angles < theta_min
 //     split edges for removing angles >= theta_max
+//   smooth all vertices; collapse edges for removing angles < theta_min  (ours)
 #include "remesh/PatchRemesher.hpp"
 
 namespace remesh6d {
@@ -19,6 +20,12 @@ void PatchRemesher::optimizing() {
     }
     splitLargeAngles();
   }
+  // The loop ends with splits, whose new vertices sit next to the apex of the cap
+  // they split: they leave needles (at s = 5 on f4 the last split round raised the
+  // triangles below 15 degrees from 31 to 69) that only the next round's smoothing
+  // and collapses would remove. One more sweep of each removes them.
+  smoothAllVertices();
+  collapseSmallAngles();
 }
 
 // An edge is too short below L / 2; a collapse must not make an edge longer than

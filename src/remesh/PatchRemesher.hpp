@@ -50,7 +50,10 @@ class PatchRemesher {
   // Collapses edge a-b by removing `remove` onto its other end when no face would
   // invert and no edge at the kept vertex would exceed maxLength; FLIPEDGES after.
   bool collapseEdge(Index h, double maxLength);
-  bool collapseOnto(Index h, double maxLength);  // removes from(h) only
+  // The smallest 6D angle of the faces left by removing from(h) onto to(h), or -1
+  // when topology or the length bound forbids it (cheap: no surface queries).
+  double collapseQuality(Index h, double maxLength);
+  bool collapseOnto(Index h);  // removes from(h): inversion and fold tests, then commits
 
   // ---- optimizing phases (Optimizing.cpp, Smoothing.cpp) ----------------------
   void collapseShortEdges();

@@ -13,6 +13,10 @@ struct RemeshOptions {
   int smoothIterations = 3;         // K of Fig. 8
   double inversionAngleDeg = 90.0;  // Section 4.1 inverted-face threshold
   double relaxation = 0.5;          // smoothing step towards the barycentre
+  // hmin (3D, as MMG's -hmin): edges shorter than 2 hmin are never split, so the
+  // mesh stops refining at singular points (a cone's apex, a pole), where the
+  // normal turns fully around within any distance and 6D lengths never shrink.
+  double minEdgeLength = 0.0;
   // FLIPEDGES guard: at most this many flips per call per edge on its input stack
   // (plus a constant), since the paper leaves its termination unproven.
   int flipBudgetPerEdge = 8;

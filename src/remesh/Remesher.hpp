@@ -34,9 +34,9 @@ class CurveSide {
 };
 
 // The curve stage: resamples the chain `nodes` (first and last kept: they are
-// corners) so that its 6D edge lengths are near L, splitting edges longer than
-// 1.5 L at the curve point closest to their midpoint and merging edges shorter
-// than L / 2 when the merged edge is not too long. The 6D length of an edge is
+// corners) into round(6D length / L) edges of equal 6D length, measured on the
+// chain refined (split at the curve point closest to edge midpoints) until its
+// edges are below L / 4; edges still longer than 1.5 L are split. The 6D length of an edge is
 // the maximum over `sides`, the patches that share the curve (each side has its
 // own normal). Every returned node is exactly on the curve.
 std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const CurveSide*>& sides,

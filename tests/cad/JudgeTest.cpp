@@ -1,0 +1,192 @@
+// The judge's Gmsh side: mesh files read as soups, CAD models as references
+// (checked against the exact sphere), and the `stats` command end to end.
+#include <doctest/doctest.h>
+#include <gmsh.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "cad/GmshSession.hpp"
+#include "cad/MeshReader.hpp"
+#include "geometry/analytic/AnalyticModel.hpp"
+#include "judge/AnalyticReference.hpp"
+#include "judge/MeshJudge.hpp"
+#include "judge/cad/StatsCommand.hpp"
+#include "metric/Metric6D.hpp"
+
+using namespace remesh6d;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path judgeScratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("remesh6d_judge_tests_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// The unit sphere as a BREP, and Gmsh's own mesh of it at `size` as .msh.
+void writeSphere(const fs::path& brep, const fs::path& msh, double size) {
+  GmshSession session(0);
+  gmsh::model::add("sphere");
+  gmsh::model::occ::addSphere(0, 0, 0, 1);
+  gmsh::model::occ::synchronize();
+  gmsh::write(brep.string());
+  gmsh::option::setNumber("Mesh.MeshSizeMin", size);
+  gmsh::option::setNumber("Mesh.MeshSizeMax", size);
+  gmsh::model::mesh::generate(2);
+  gmsh::write(msh.string());
+}
+
+int runStats(std::vector<std::string> args) {
+  args.insert(args.begin(), {"remesh6d", "stats"});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  return runStatsCommand(static_cast<int>(argv.size()), argv.data());
+}
+
+}  // namespace
+
+TEST_CASE("judge/cad: a Gmsh sphere mesh read back, judged against CAD and exact sphere") {
+  const fs::path dir = judgeScratch("sphere");
+  const fs::path brep = dir / "sphere.brep", msh = dir / "sphere.msh", stl = dir / "sphere.stl";
+  writeSphere(brep, msh, 0.15);
+
+  GmshSession session(0);
+  const TriangleSoup mesh = readTriangleMesh(msh.string());
+  REQUIRE(mesh.triangles.size() > 500);
+  const TopologyFigures t = meshTopology(mesh);
+  // Gmsh shares the seam and pole nodes: one closed sphere.
+  CHECK(t.boundaryEdges == 0);
+  CHECK(t.nonManifoldEdges == 0);
+  CHECK(t.components == 1);
+  CHECK(t.eulerCharacteristic == 2);
+  CHECK(t.duplicateNodes == 0);
+  for (const Vec3& p : mesh.points) CHECK(std::abs(p.norm() - 1.0) < 1e-9);
+
+  const AnalyticModel exact = makeAnalyticModel("sphere");
+  JudgeOptions o;
+  o.surfaceSamples = 100000;
+  o.anisotropy = 1.0;
+  const JudgeFigures a = judgeMesh(mesh, makeAnalyticReference(exact), o);
+
+  const CadReference cad(brep.string());
+  CHECK(cad.patches() == 1);
+  CHECK(cad.sampleSize() == doctest::Approx(2.0 * std::sqrt(3.0) / 100.0).epsilon(1e-2));
+  // Exact closest points and outward normals off and on the surface.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  double worst = 0.0, worstNormal = 0.0;
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    if (p.norm() < 0.2) continue;
+    const SurfacePoint s = cad.closestPoint(p, nullptr);
+    worst = std::max(worst, (s.x - p.normalized()).norm());
+    worstNormal = std::max(worstNormal, (s.n - p.normalized()).norm());
+  }
+  CHECK(worst < 1e-7);
+  CHECK(worstNormal < 1e-6);
+  const auto samples = cad.sample(50000);
+  double area = 0.0, off = 0.0;
+  for (const auto& s : samples) {
+    area += s.weight;
+    off = std::max(off, std::abs(s.x.norm() - 1.0));
+  }
+  CHECK(samples.size() >= 50000);
+  CHECK(off < 1e-7);
+  CHECK(area == doctest::Approx(4.0 * kPi).epsilon(1e-3));
+
+  const JudgeFigures c = judgeMesh(mesh, cad.reference(), o);
+  MESSAGE("Gmsh sphere mesh, " << mesh.triangles.size() << " triangles: Hausdorff exact "
+                               << a.hausdorff << " / CAD " << c.hausdorff << ", RMS exact "
+                               << a.meshToSurface.rms << " / CAD " << c.meshToSurface.rms
+                               << ", inverted " << a.inverted << " / " << c.inverted
+                               << ", judged in " << a.seconds << " s / " << c.seconds << " s");
+  CHECK(c.hausdorff == doctest::Approx(a.hausdorff).epsilon(1e-3));
+  CHECK(c.meshToSurface.max == doctest::Approx(a.meshToSurface.max).epsilon(1e-6));
+  CHECK(c.meshToSurface.rms == doctest::Approx(a.meshToSurface.rms).epsilon(1e-6));
+  CHECK(c.inverted == a.inverted);
+  CHECK(c.normalMaxUnorientedDeg == doctest::Approx(a.normalMaxUnorientedDeg).epsilon(1e-6));
+  CHECK(c.angle6DMinDeg == doctest::Approx(a.angle6DMinDeg).epsilon(1e-6));
+  // Chord error of a mesh of size 0.15 on the unit sphere: about h^2 / 8.
+  CHECK(a.hausdorff > 0.15 * 0.15 / 8 / 3);
+  CHECK(a.hausdorff < 0.15 * 0.15);
+
+  // The same mesh through STL (no entities, nodes per triangle merged by Gmsh or not:
+  // the triangle count is what survives).
+  gmsh::open(msh.string());
+  gmsh::write(stl.string());
+  const TriangleSoup fromStl = readTriangleMesh(stl.string());
+  CHECK(fromStl.triangles.size() == mesh.triangles.size());
+}
+
+TEST_CASE("judge/cad: a filleted box from cad_inputs, Gmsh's mesh is closed and close") {
+  const std::string model = std::string(REMESH6D_CAD_INPUTS) + "/filleted_box.brep";
+  const fs::path dir = judgeScratch("box");
+  const fs::path msh = dir / "box.msh";
+  {
+    GmshSession session(0);
+    gmsh::open(model);
+    double x0, y0, z0, x1, y1, z1;
+    gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
+    const double size = Vec3(x1 - x0, y1 - y0, z1 - z0).norm() / 40;
+    gmsh::option::setNumber("Mesh.MeshSizeMin", size);
+    gmsh::option::setNumber("Mesh.MeshSizeMax", size);
+    gmsh::model::mesh::generate(2);
+    gmsh::write(msh.string());
+  }
+  GmshSession session(0);
+  const TriangleSoup mesh = readTriangleMesh(msh.string());
+  const CadReference cad(model);
+  JudgeOptions o;
+  o.surfaceSamples = 100000;
+  const JudgeFigures f = judgeMesh(mesh, cad.reference(), o);
+  MESSAGE("filleted box, " << mesh.triangles.size() << " triangles, " << cad.patches()
+                           << " patches: Hausdorff " << f.hausdorff << " ("
+                           << f.hausdorff / f.diagonal << " of diagonal), RMS "
+                           << f.meshToSurface.rms << ", normal max (unoriented) "
+                           << f.normalMaxUnorientedDeg << " deg, " << f.seconds << " s");
+  CHECK(f.topology.boundaryEdges == 0);
+  CHECK(f.topology.nonManifoldEdges == 0);
+  CHECK(f.topology.components == 1);
+  CHECK(f.topology.eulerCharacteristic == 2);
+  CHECK(f.hausdorff > 0.0);
+  CHECK(f.hausdorff < 0.01 * f.diagonal);
+  CHECK(f.meshToSurface.rms < f.meshToSurface.max);
+  CHECK(f.normalMaxUnorientedDeg < 45.0);
+  CHECK(f.referenceArea == doctest::Approx(f.meshArea).epsilon(0.01));
+}
+
+TEST_CASE("judge/cad: remesh6d stats end to end, and its one-line errors") {
+  const fs::path dir = judgeScratch("stats");
+  const fs::path brep = dir / "sphere.brep", msh = dir / "sphere.msh";
+  writeSphere(brep, msh, 0.3);
+  const fs::path json = dir / "out.json";
+  CHECK(runStats({msh.string(), "--surface", "sphere", "--report", json.string(), "-s", "1",
+                  "--size", "0.3", "-q", "--samples", "20000"}) == 0);
+  std::ifstream in(json);
+  std::stringstream text;
+  text << in.rdbuf();
+  CHECK(text.str().find("\"hausdorff\"") != std::string::npos);
+  CHECK(text.str().find("\"length_median\"") != std::string::npos);
+  CHECK(runStats({msh.string(), "--ref", brep.string(), "-q", "--samples", "20000"}) == 0);
+  CHECK(runStats({msh.string(), "--ref", msh.string(), "-q", "--samples", "20000"}) == 0);
+
+  // Failures: exit 2.
+  CHECK(runStats({msh.string()}) == 2);                                    // no reference
+  CHECK(runStats({(dir / "nope.msh").string(), "--surface", "f3"}) == 2);  // missing file
+  CHECK(runStats({msh.string(), "--surface", "f9"}) == 2);                 // unknown surface
+  CHECK(runStats({msh.string(), "--surface", "f3", "-s", "x"}) == 2);      // not a number
+  CHECK(runStats({msh.string(), "--surface", "f3", "--size", "1"}) == 2);  // --size without -s
+  CHECK(runStats({msh.string(), "--ref", (dir / "none.step").string()}) == 2);
+  {
+    std::ofstream garbage(dir / "garbage.msh");
+    garbage << "not a mesh\n";
+  }
+  CHECK(runStats({(dir / "garbage.msh").string(), "--surface", "sphere"}) == 2);
+  CHECK(runStats({"--help"}) == 0);
+}

@@ -1,0 +1,155 @@
+#include <doctest/doctest.h>
+#include <gmsh.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "CadTestUtil.hpp"
+#include "cad/CadRemesher.hpp"
+#include "cad/GmshSession.hpp"
+
+using namespace remesh6d;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CadRemeshOptions coarse(double relative, int threads) {
+  CadRemeshOptions o;
+  o.relativeSize = relative;
+  o.threads = threads;
+  return o;
+}
+
+// Largest distance of the nodes of (dim, tag) to that CAD entity.
+double maxDistanceToEntity(int dim, int tag) {
+  std::vector<std::size_t> ids;
+  std::vector<double> xyz, param, closest;
+  gmsh::model::mesh::getNodes(ids, xyz, param, dim, tag, false, false);
+  if (ids.empty()) return 0.0;
+  if (dim == 0) {
+    gmsh::model::getValue(0, tag, {}, closest);
+    return std::hypot(xyz[0] - closest[0], xyz[1] - closest[1], xyz[2] - closest[2]);
+  }
+  gmsh::model::getClosestPoint(dim, tag, xyz, closest, param);
+  if (closest.size() != xyz.size()) return 1e300;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    worst =
+        std::max(worst, std::hypot(xyz[3 * i] - closest[3 * i], xyz[3 * i + 1] - closest[3 * i + 1],
+                                   xyz[3 * i + 2] - closest[3 * i + 2]));
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("pipeline: conforming, watertight, on the entities, same bytes on 1 and 2 threads") {
+  const fs::path dir = test::scratchDir("pipeline");
+  const std::string input = std::string(REMESH6D_CAD_INPUTS) + "/cube_cylinder.step";
+  const std::string one = (dir / "one.msh").string(), two = (dir / "two.msh").string();
+  GmshSession session(0);
+  const CadRemeshSummary s1 = remeshCadFile(input, one, coarse(0.08, 1));
+  CHECK(s1.triangles > 0);
+  CHECK(s1.patches.size() == 9);
+
+  // The model still holds the CAD entities with our mesh on them.
+  const double diagonal = s1.box.diagonal();
+  gmsh::vectorpair entities;
+  gmsh::model::getEntities(entities);
+  for (const auto& [dim, tag] : entities) {
+    if (dim > 2) continue;
+    CAPTURE(dim);
+    CAPTURE(tag);
+    std::vector<int> types;
+    std::vector<std::vector<std::size_t>> elements, nodes;
+    gmsh::model::mesh::getElements(types, elements, nodes, dim, tag);
+    CHECK(!types.empty());
+    CHECK(maxDistanceToEntity(dim, tag) < 1e-7 * diagonal);
+  }
+  // Watertight and consistently oriented: every edge of each solid's boundary in
+  // exactly two triangles, once in each direction; no two nodes at one place.
+  for (int volume : {1, 2}) {
+    gmsh::vectorpair faces;
+    gmsh::model::getBoundary({{3, volume}}, faces, false, false, false);
+    std::map<std::pair<std::size_t, std::size_t>, int> directed;
+    std::set<std::array<double, 3>> positions;
+    std::size_t nodeCount = 0;
+    for (const auto& f : faces) {
+      std::vector<std::size_t> tris, corners;
+      gmsh::model::mesh::getElementsByType(2, tris, corners, std::abs(f.second));
+      for (std::size_t t = 0; t < tris.size(); ++t)
+        for (int k = 0; k < 3; ++k) ++directed[{corners[3 * t + k], corners[3 * t + (k + 1) % 3]}];
+    }
+    for (const auto& [edge, count] : directed) {
+      CHECK(count == 1);
+      CHECK(directed.count({edge.second, edge.first}) == 1);
+    }
+    std::vector<std::size_t> ids;
+    std::vector<double> xyz, param;
+    gmsh::model::mesh::getNodes(ids, xyz, param, 3, volume, true, false);
+    for (std::size_t i = 0; i < ids.size(); ++i, ++nodeCount)
+      positions.insert({xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]});
+    CHECK(positions.size() == nodeCount);
+  }
+
+  const CadRemeshSummary s2 = remeshCadFile(input, two, coarse(0.08, 2));
+  CHECK(s2.threads == 2);
+  CHECK(slurp(one) == slurp(two));
+
+  // The output opens and shows the view.
+  gmsh::open(one);
+  std::vector<int> views;
+  gmsh::view::getTags(views);
+  CHECK(views.size() == 1);
+}
+
+TEST_CASE("pipeline: physical groups and entity tags survive; --volume gives tetrahedra") {
+  const fs::path dir = test::scratchDir("pipeline_groups");
+  const std::string geo = (dir / "box.geo").string(), out = (dir / "box.msh").string();
+  std::ofstream(geo) << "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 2, 0.5};\n"
+                        "Physical Surface(\"walls\", 7) = {1, 2, 3};\n"
+                        "Physical Surface(\"rest\", 8) = {4, 5, 6};\n"
+                        "Physical Volume(\"solid\", 9) = {1};\n";
+  GmshSession session(0);
+  CadRemeshOptions options = coarse(0.1, 2);
+  options.volume = true;
+  const CadRemeshSummary s = remeshCadFile(geo, out, options);
+  CHECK(s.tetrahedra > 0);
+  gmsh::open(out);
+  gmsh::vectorpair groups;
+  gmsh::model::getPhysicalGroups(groups);
+  CHECK(groups == gmsh::vectorpair{{2, 7}, {2, 8}, {3, 9}});
+  std::vector<int> walls;
+  gmsh::model::getEntitiesForPhysicalGroup(2, 7, walls);
+  CHECK(walls == std::vector<int>{1, 2, 3});
+  std::string name;
+  gmsh::model::getPhysicalName(2, 7, name);
+  CHECK(name == "walls");
+  std::vector<std::size_t> tets, tetNodes;
+  gmsh::model::mesh::getElementsByType(4, tets, tetNodes);
+  CHECK(tets.size() == static_cast<std::size_t>(s.tetrahedra));
+}
+
+TEST_CASE("pipeline: bad options and bad input leave no output") {
+  const fs::path dir = test::scratchDir("pipeline_bad");
+  const std::string good = std::string(REMESH6D_CAD_INPUTS) + "/torus.brep";
+  const std::string out = (dir / "out.msh").string();
+  GmshSession session(0);
+  CadRemeshOptions none;  // no size at all
+  CHECK_THROWS_AS(remeshCadFile(good, out, none), std::invalid_argument);
+  CadRemeshOptions negative = coarse(0.1, 1);
+  negative.remesh.anisotropy = -1;
+  CHECK_THROWS_AS(remeshCadFile(good, out, negative), std::invalid_argument);
+  CHECK_THROWS_AS(remeshCadFile((dir / "missing.step").string(), out, coarse(0.1, 1)),
+                  std::runtime_error);
+  CHECK(fs::is_empty(dir));
+}

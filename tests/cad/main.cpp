@@ -1,0 +1,3 @@
+// doctest runner of the Gmsh-backed layer (cad/).
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>

@@ -1,0 +1,87 @@
+# The CAD path of remesh6d on the fast models of cad_inputs/: exit status 0 (1 is
+# accepted, with a warning: a mesh was written but some patch is below the
+# quality asked), the output opens in Gmsh without errors and carries the
+# "min 6D angle" view, no temporary file is left, and 1 and 2 threads give the
+# same bytes. The big models (block.stp, as1_tu_203.stp, pump_carter.stp,
+# hammer.iges, ...) are left to the benchmark to keep this test fast.
+# Run by CTest with -DREMESH6D=... -DSOURCE_DIR=... -DWORK_DIR=...
+cmake_minimum_required(VERSION 3.18)
+
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+find_program(GMSH gmsh)
+
+set(models
+  filleted_box.brep cylinder_small_fillet.brep torus.brep bspline_patch.brep
+  cube_cylinder.step sphere_rhino.igs cone.brep cyl_seam_loop.brep torus.stp screw.step)
+set(failures 0)
+
+foreach(model ${models})
+  get_filename_component(stem "${model}" NAME_WE)
+  set(out "${WORK_DIR}/${stem}.msh")
+  execute_process(COMMAND "${REMESH6D}" "${SOURCE_DIR}/cad_inputs/${model}" -o "${out}"
+      --relative-size 0.05 -v 0
+    RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT 300)
+  set(problems "")
+  if(rc STREQUAL "1")
+    message(WARNING "${model}: exit 1 (quality not reached on some patch): ${stderr}")
+  elseif(NOT rc STREQUAL "0")
+    list(APPEND problems "exit status '${rc}'")
+  endif()
+  if(NOT EXISTS "${out}")
+    list(APPEND problems "no output")
+  else()
+    file(READ "${out}" head LIMIT 64)
+    if(NOT head MATCHES "^\\$MeshFormat\n4\\.1 0 8")
+      list(APPEND problems "not an ASCII MSH 4.1 file")
+    endif()
+    file(STRINGS "${out}" view REGEX "^\"min 6D angle\"$")
+    if(NOT view)
+      list(APPEND problems "no \"min 6D angle\" view")
+    endif()
+    if(GMSH)
+      execute_process(COMMAND "${GMSH}" "${out}" -check RESULT_VARIABLE grc
+        OUTPUT_VARIABLE gout ERROR_VARIABLE gerr TIMEOUT 120)
+      if(NOT grc EQUAL 0 OR gerr MATCHES "Error")
+        list(APPEND problems "gmsh -check: ${gerr}")
+      endif()
+    endif()
+  endif()
+  file(GLOB partial "${WORK_DIR}/.*part*")
+  if(partial)
+    list(APPEND problems "temporary file left behind")
+  endif()
+  if(problems)
+    message(SEND_ERROR "${model}: ${problems}\n  stderr: ${stderr}")
+    math(EXPR failures "${failures} + 1")
+  else()
+    message(STATUS "${model}: ok")
+  endif()
+endforeach()
+
+# Same bytes whatever the thread count (multi-patch, multi-solid model).
+foreach(threads 1 2)
+  execute_process(COMMAND "${REMESH6D}" "${SOURCE_DIR}/cad_inputs/cube_cylinder.step"
+      -o "${WORK_DIR}/threads${threads}.msh" --relative-size 0.05 --threads ${threads} -v 0
+    RESULT_VARIABLE rc TIMEOUT 300)
+endforeach()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files
+    "${WORK_DIR}/threads1.msh" "${WORK_DIR}/threads2.msh" RESULT_VARIABLE differ)
+if(NOT differ EQUAL 0)
+  message(SEND_ERROR "cube_cylinder.step: 1 and 2 threads give different files")
+  math(EXPR failures "${failures} + 1")
+endif()
+
+# --volume: tetrahedra (MSH element type 4) in the output.
+execute_process(COMMAND "${REMESH6D}" "${SOURCE_DIR}/cad_inputs/filleted_box.brep"
+    -o "${WORK_DIR}/volume.msh" --relative-size 0.08 --volume -v 0
+  RESULT_VARIABLE rc ERROR_VARIABLE stderr TIMEOUT 300)
+file(STRINGS "${WORK_DIR}/volume.msh" tetBlocks REGEX "^3 [0-9]+ 4 [0-9]+$")
+if(NOT (rc STREQUAL "0" OR rc STREQUAL "1") OR NOT tetBlocks)
+  message(SEND_ERROR "--volume: exit '${rc}', tetrahedron blocks: '${tetBlocks}' ${stderr}")
+  math(EXPR failures "${failures} + 1")
+endif()
+
+if(failures GREATER 0)
+  message(FATAL_ERROR "${failures} model check(s) failed")
+endif()
