@@ -79,7 +79,9 @@ int runCad(const CommandLine& cl) {
   options.initialSize = cl.initialSize;
   options.threads = cl.threads;
   options.volume = cl.volume;
-  options.verbosity = cl.verbosity >= 3 ? 2 : (cl.verbosity >= 1 ? 1 : 0);
+  // Gmsh's own messages only from -v 3: its errors on the projections we retry
+  // (e.g. "Inverse surface mapping could not converge") are noise to users.
+  options.verbosity = cl.verbosity >= 3 ? 2 : 0;
   options.gmshNumbers = cl.gmshNumbers;
   // Progress per stage on a terminal (or always at -v 2 and more).
   if (cl.verbosity >= 2 || (cl.verbosity >= 1 && isatty(STDOUT_FILENO)))
