@@ -112,13 +112,16 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   summary.threads = threads;
 
-  // The surfaces query Gmsh while they are built: do it on this thread.
-  std::vector<std::unique_ptr<PatchJob>> jobs;
+  // Building a surface samples its trim curves and classifies its uv grid
+  // (15 ms a face on block.stp's 533): in parallel, with the same read-only Gmsh
+  // queries the patch stage makes from its threads; each job is built alone.
+  std::vector<std::unique_ptr<PatchJob>> jobs(model.patches.size());
+  parallelFor(model.patches.size(), threads, [&](std::size_t i) {
+    jobs[i] = gmshCall("surface " + std::to_string(model.patches[i].tag),
+                       [&] { return std::make_unique<PatchJob>(model.patches[i], model); });
+  });
   std::map<int, const PatchJob*> jobByTag;
-  for (const auto& p : model.patches) {
-    jobs.push_back(std::make_unique<PatchJob>(p, model));
-    jobByTag[p.tag] = jobs.back().get();
-  }
+  for (const auto& job : jobs) jobByTag[job->patch().tag] = job.get();
 
   RemeshOptions used = ro;
   used.scale = model.box.meanDimension();

@@ -2,10 +2,12 @@
 
 #include <gmsh.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <string>
 
 #include "cad/GmshCurve.hpp"
 
@@ -46,6 +48,24 @@ GmshSurface::GmshSurface(const CadPatch& patch)
   }
   for (int i = 0; i < kGrid * kGrid; ++i) cells_[i] = 0;
 
+  // The orientation of getNormal against Su x Sv, by a vote over the initial
+  // nodes (a few are enough; singular ones abstain).
+  {
+    Buffers& b = buffers();
+    int vote = 0;
+    for (std::size_t i = 0; i < nodeUV_.size() && std::abs(vote) < 5;
+         i += 1 + nodeUV_.size() / 16) {
+      b.uv[0] = nodeUV_[i].x();
+      b.uv[1] = nodeUV_[i].y();
+      gmsh::model::getDerivative(2, tag_, b.uv, b.d1);
+      if (isSingular(b.d1)) continue;
+      gmsh::model::getNormal(tag_, b.uv, b.n);
+      const Vec3 cross = vec(b.d1, 0).cross(vec(b.d1, 1));
+      vote += cross.dot(vec(b.n)) < 0 ? -1 : 1;
+    }
+    frameSign_ = vote < 0 ? -1 : 1;
+  }
+
   // Cells crossed by a boundary curve, and their neighbours, are "near the trim":
   // each curve is sampled through its uv image on this surface, at least two
   // samples per cell it crosses (a coarse pass measures that), so no crossed
@@ -53,11 +73,40 @@ GmshSurface::GmshSurface(const CadPatch& patch)
   bool mapped = true;
   std::vector<double> tmin, tmax, ts, uv;
   const Vec2 span = uvMax_ - uvMin_;
+  // On a plane, OCC has no stored p-curve and reprojects the 3D curve onto the
+  // plane for every parameter reparametrizeOnSurface is given (block.stp: 10 s
+  // of its 15). The plane's parametrization is affine, so the curve's own
+  // points map to uv exactly by its inverse.
+  std::string type;
+  gmsh::model::getType(2, tag_, type);
+  const bool planar = type == "Plane";
+  Vec3 origin = Vec3::Zero();
+  Eigen::Matrix<double, 3, 2> axes;
+  if (planar) {
+    std::vector<double> zero{0.0, 0.0}, x0, d0;
+    gmsh::model::getValue(2, tag_, zero, x0);
+    gmsh::model::getDerivative(2, tag_, zero, d0);
+    origin = vec(x0);
+    axes.col(0) = vec(d0, 0);
+    axes.col(1) = vec(d0, 1);
+  }
+  std::vector<double> xyz;
   const auto sample = [&](int curve, int count, int which) {
     ts.resize(static_cast<std::size_t>(count) + 1);
     for (int i = 0; i <= count; ++i)
       ts[static_cast<std::size_t>(i)] = tmin[0] + (tmax[0] - tmin[0]) * i / count;
-    gmsh::model::reparametrizeOnSurface(1, curve, ts, tag_, uv, which);
+    if (!planar) {
+      gmsh::model::reparametrizeOnSurface(1, curve, ts, tag_, uv, which);
+      return;
+    }
+    gmsh::model::getValue(1, curve, ts, xyz);
+    uv.resize(2 * ts.size());
+    const Eigen::Matrix2d gram = axes.transpose() * axes;
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      const Vec2 w = gram.ldlt().solve(axes.transpose() * (vec(xyz, i) - origin));
+      uv[2 * i] = w.x();
+      uv[2 * i + 1] = w.y();
+    }
   };
   for (int curve : patch.curves) {
     gmsh::model::getParametrizationBounds(1, curve, tmin, tmax);
@@ -118,6 +167,7 @@ GmshSurface::GmshSurface(const CadPatch& patch)
 
 void GmshSurface::addSegment(const Vec2& a, const Vec2& bIn) {
   const Vec2 b = blendParameters(a, bIn, 1.0);  // the short way across a seam
+  ++segmentCount_;
   for (const Vec2& end : {a, b}) {
     const Vec2 home = wrap(end);
     const Vec2 shift = home - end;  // this end's cell sees the segment in its own image
@@ -139,7 +189,29 @@ void GmshSurface::addSegment(const Vec2& a, const Vec2& bIn) {
         }
         if (i2 < 0 || i2 >= kGrid || j2 < 0 || j2 >= kGrid) continue;
         cells_[j2 * kGrid + i2] = 3;
-        segments_[j2 * kGrid + i2].push_back(Segment{a + image, b + image});
+        // The id tells the images of one sampled segment apart (they are
+        // different segments in the unwrapped plane) and merges its copies.
+        const long imageKey =
+            static_cast<long>(std::lround(image.x() / std::max(span.x(), 1e-300))) * 7 +
+            static_cast<long>(std::lround(image.y() / std::max(span.y(), 1e-300)));
+        const long id = segmentCount_ * 64 + imageKey + 24;
+        // The neighbours only need the mark (a margin for the cell cache); the
+        // segment itself goes into the cells its box touches, which is where a
+        // crossing of it can be seen (block.stp: 26 million copies otherwise).
+        const Vec2 sa = a + image, sb = b + image;
+        const Vec2 cellSize = span / static_cast<double>(kGrid);
+        const Vec2 lo = uvMin_ + Vec2(i2 * cellSize.x(), j2 * cellSize.y());
+        const Vec2 margin = 1e-9 * cellSize;
+        if (std::max(sa.x(), sb.x()) < lo.x() - margin.x() ||
+            std::min(sa.x(), sb.x()) > lo.x() + cellSize.x() + margin.x() ||
+            std::max(sa.y(), sb.y()) < lo.y() - margin.y() ||
+            std::min(sa.y(), sb.y()) > lo.y() + cellSize.y() + margin.y())
+          continue;
+        // Both ends' neighbourhoods mostly overlap: one copy per cell is enough
+        // (a copy from the first end is then the cell's last entry).
+        auto& list = segments_[j2 * kGrid + i2];
+        if (!list.empty() && list.back().id == id) continue;
+        list.push_back(Segment{a + image, b + image, id});
       }
   }
 }
@@ -187,10 +259,13 @@ int GmshSurface::crossesTrim(const Vec2& a, const Vec2& b) const {
 
 GmshSurface::~GmshSurface() {
   if (std::getenv("REMESH6D_DEBUG_COUNTERS"))
-    std::fprintf(stderr,
-                 "surface %d: %ld queries, %ld Newton failures, %ld isInside calls, %ld trimmed\n",
-                 tag_, counters_->queries.load(), counters_->newtonFailures.load(),
-                 counters_->insideCalls.load(), counters_->trimmed.load());
+    std::fprintf(
+        stderr,
+        "surface %d: %ld queries, %ld iterations, %ld Newton failures, %ld isInside calls, "
+        "%ld parity tests, %ld trimmed\n",
+        tag_, counters_->queries.load(), counters_->iterations.load(),
+        counters_->newtonFailures.load(), counters_->insideCalls.load(),
+        counters_->parityTests.load(), counters_->trimmed.load());
 }
 
 int GmshSurface::cellOf(const Vec2& uvIn) const {
@@ -227,12 +302,83 @@ Vec2 GmshSurface::blendParameters(const Vec2& a, const Vec2& b, double w) const 
   return a + w * d;
 }
 
+int GmshSurface::parityInside(const Vec2& uvIn) const {
+  const Vec2 uv = wrap(uvIn);
+  const int c = cellOf(uv);
+  if (c < 0) return -1;
+  const Vec2 span = uvMax_ - uvMin_;
+  const int ci = c % kGrid, cj = c / kGrid;
+  const bool periodic[2] = {periodicU_, periodicV_};
+  // The nearest classified cell along the row (axis 0) or the column (axis 1).
+  int bestAxis = -1, bestStep = 0;
+  signed char bestState = 0;
+  for (int axis = 0; axis < 2; ++axis)
+    for (int dir : {-1, 1}) {
+      for (int k = 1; k < kGrid; ++k) {
+        if (bestAxis >= 0 && k >= std::abs(bestStep)) break;
+        int i = axis == 0 ? ci + dir * k : ci, j = axis == 1 ? cj + dir * k : cj;
+        if (periodic[0]) i = (i + kGrid) % kGrid;
+        if (periodic[1]) j = (j + kGrid) % kGrid;
+        if (i < 0 || i >= kGrid || j < 0 || j >= kGrid) break;
+        const signed char state = cells_[j * kGrid + i].load(std::memory_order_relaxed);
+        if (state == 1 || state == 2) {
+          bestAxis = axis;
+          bestStep = dir * k;
+          bestState = state;
+          break;
+        }
+      }
+    }
+  if (bestAxis < 0) return -1;
+  counters_->parityTests.fetch_add(1, std::memory_order_relaxed);
+  // The straight way from uv to the centre line of that cell, in uv's own
+  // period image; the half-open rule counts a segment end on the way once.
+  const int a = bestAxis, o = 1 - bestAxis;
+  const double cellSize = span[a] / kGrid;
+  const int home = a == 0 ? ci : cj;
+  const double from = uv[a];
+  const double to = uvMin_[a] + (home + bestStep + 0.5) * cellSize;
+  const double lo = std::min(from, to), hi = std::max(from, to);
+  const double line = uv[o];
+  thread_local std::vector<long> crossed;
+  crossed.clear();
+  const int step = bestStep > 0 ? 1 : -1;
+  for (int k = 0; k != bestStep + step; k += step) {
+    const int unwrapped = home + k;
+    int w = unwrapped;
+    Vec2 image = Vec2::Zero();
+    if (periodic[a]) {
+      w = ((unwrapped % kGrid) + kGrid) % kGrid;
+      image[a] = (unwrapped - w) / kGrid * span[a];
+    }
+    const int cell = a == 0 ? cj * kGrid + w : w * kGrid + ci;
+    const auto it = segments_.find(cell);
+    if (it == segments_.end()) continue;
+    for (const Segment& sgm : it->second) {
+      const Vec2 p = sgm.a + image, q = sgm.b + image;
+      if ((p[o] > line) == (q[o] > line)) continue;
+      const double at = p[a] + (line - p[o]) * (q[a] - p[a]) / (q[o] - p[o]);
+      if (at < lo || at > hi) continue;
+      crossed.push_back(sgm.id * 8 + (unwrapped - w) / kGrid + 4);
+    }
+  }
+  std::sort(crossed.begin(), crossed.end());
+  const auto count = std::unique(crossed.begin(), crossed.end()) - crossed.begin();
+  const bool targetInside = bestState == 1;
+  return (count % 2 == 0) == targetInside ? 1 : 0;
+}
+
 bool GmshSurface::inside(const Vec2& uv) const {
   const int c = cellOf(uv);
   if (c < 0) return false;
   const signed char state = cells_[c].load(std::memory_order_relaxed);
   if (state == 1) return true;
   if (state == 2) return false;
+  if (state == 3)
+    if (const int parity = parityInside(uv); parity >= 0) return parity == 1;
+  // No sampled trim to count with (an unmapped curve, a thin strip of cells):
+  // Gmsh decides, within a budget, since one isInside can take milliseconds.
+  if (insideLeft_.fetch_sub(1, std::memory_order_relaxed) <= 0) return true;
   counters_->insideCalls.fetch_add(1, std::memory_order_relaxed);
   Buffers& b = buffers();
   const Vec2 w = wrap(uv);
@@ -242,6 +388,38 @@ bool GmshSurface::inside(const Vec2& uv) const {
   // Away from the trim curves the whole cell shares the answer: remember it.
   if (state == 0) cells_[c].store(in ? 1 : 2, std::memory_order_relaxed);
   return in;
+}
+
+void GmshSurface::value(const Vec2& uv, Local& e) const {
+  Buffers& b = buffers();
+  b.uv[0] = uv.x();
+  b.uv[1] = uv.y();
+  gmsh::model::getValue(2, tag_, b.uv, b.x);
+  e.uv = uv;
+  e.x = vec(b.x);
+}
+
+void GmshSurface::derivatives(Local& e) const {
+  Buffers& b = buffers();
+  b.uv[0] = e.uv.x();
+  b.uv[1] = e.uv.y();
+  gmsh::model::getDerivative(2, tag_, b.uv, b.d1);
+  e.su = vec(b.d1, 0);
+  e.sv = vec(b.d1, 1);
+}
+
+SurfacePoint GmshSurface::pointFrom(const Local& e) const {
+  SurfacePoint s;
+  s.x = e.x;
+  s.uv = e.uv;
+  const Vec3 cross = e.su.cross(e.sv);
+  const double scale = std::max(e.su.squaredNorm(), e.sv.squaredNorm());
+  // Same rule as isSingular: at a pole the cross product means nothing.
+  if (cross.allFinite() && scale > 0 && cross.norm() > 1e-8 * scale)
+    s.n = (normalSign_ * frameSign_) * cross.normalized();
+  else
+    s.n = normalAt(e.uv);
+  return s;
 }
 
 Vec3 GmshSurface::normalAt(const Vec2& uv) const {
@@ -268,46 +446,60 @@ Vec3 GmshSurface::normalAt(const Vec2& uv) const {
 }
 
 SurfacePoint GmshSurface::evaluate(const Vec2& uv) const {
-  Buffers& b = buffers();
-  b.uv[0] = uv.x();
-  b.uv[1] = uv.y();
-  gmsh::model::getValue(2, tag_, b.uv, b.x);
-  SurfacePoint s;
-  s.x = vec(b.x);
-  s.uv = uv;
-  s.n = normalAt(uv);
-  return s;
+  Local e;
+  value(uv, e);
+  derivatives(e);
+  return pointFrom(e);
 }
 
-// Levenberg-Marquardt on |S(u, v) - p|^2 with the exact Hessian when it is
-// positive definite: quadratic convergence from a good hint, and safe where the
-// parametrization degenerates (Su = 0 at a pole makes the plain Newton system
-// singular; the damping keeps the step finite).
-bool GmshSurface::newton(const Vec3& p, Vec2& uv) const {
-  Buffers& b = buffers();
-  const double tol = 1e-12 * std::max(1.0, box_.diagonal());
+// Minimizes |S(u, v) - p|^2 with first derivatives only (one getValue and one
+// getDerivative per iteration; the second derivatives of an OCC B-spline cost
+// several times more, uncached). The Hessian is J^T J + B, where B, the
+// curvature term sum r_i S_i'', is learnt from the change of J along the steps
+// (a PSB secant update: near the surface B is small and Gauss-Newton alone is
+// fast; far from it the secant keeps convergence superlinear). Levenberg-
+// Marquardt damping keeps the step finite where the parametrization degenerates
+// (Su = 0 at a pole), and a step is taken only if it does not increase the
+// distance. Converged when the 3D step is below 1e-12 of the patch size.
+bool GmshSurface::newton(const Vec3& p, Vec2& uv, Local& e) const {
   uv = wrap(clamp(uv));
+  value(uv, e);
+  derivatives(e);
+  // Roundoff of a point evaluation grows with the coordinates: a model far from
+  // the origin cannot resolve 1e-12 of its own size.
+  const double tol = 1e-12 * std::max(1.0, box_.diagonal()) + 1e-15 * e.x.lpNorm<Eigen::Infinity>();
+  Eigen::Matrix2d curvature = Eigen::Matrix2d::Zero();
   double lambda = 0.0;
+  long iterations = 0;
+  const auto finish = [&](bool ok) {
+    counters_->iterations.fetch_add(iterations, std::memory_order_relaxed);
+    return ok;
+  };
+  Local trial;
   for (int it = 0; it < 40; ++it) {
-    b.uv[0] = uv.x();
-    b.uv[1] = uv.y();
-    gmsh::model::getValue(2, tag_, b.uv, b.x);
-    gmsh::model::getDerivative(2, tag_, b.uv, b.d1);
-    gmsh::model::getSecondDerivative(2, tag_, b.uv, b.d2);
-    const Vec3 r = vec(b.x) - p;
-    const Vec3 su = vec(b.d1, 0), sv = vec(b.d1, 1);
-    const Vec3 suu = vec(b.d2, 0), svv = vec(b.d2, 1), suv = vec(b.d2, 2);
-    const Vec2 g(su.dot(r), sv.dot(r));
+    ++iterations;
+    const Vec3 r = e.x - p;
+    const double rn = r.norm();
+    Vec2 g(e.su.dot(r), e.sv.dot(r));
     Eigen::Matrix2d jtj;
-    jtj << su.dot(su), su.dot(sv), su.dot(sv), sv.dot(sv);
-    Eigen::Matrix2d h = jtj;
-    h(0, 0) += suu.dot(r);
-    h(1, 1) += svv.dot(r);
-    h(0, 1) += suv.dot(r);
-    h(1, 0) += suv.dot(r);
-    if (!(h.determinant() > 1e-14 * jtj.squaredNorm() && h.trace() > 0)) h = jtj;
+    jtj << e.su.dot(e.su), e.su.dot(e.sv), e.su.dot(e.sv), e.sv.dot(e.sv);
     const double scale = std::max(jtj.trace(), 1e-300);
-    const double r2 = r.squaredNorm();
+    Eigen::Matrix2d h = jtj + curvature;
+    if (!(h.determinant() > 1e-14 * jtj.squaredNorm() && h.trace() > 0)) h = jtj;
+    // A bound of a non-periodic direction that the descent pushes against is
+    // active: that parameter stays, the other one is solved alone. Without it
+    // a minimum on the bound (crankarm's cone, trimmed at v = vmax) never
+    // passes the gradient test and every such query took the global fallback.
+    for (int k = 0; k < 2; ++k) {
+      const bool periodic = k == 0 ? periodicU_ : periodicV_;
+      if (periodic) continue;
+      if ((uv[k] <= uvMin_[k] && g[k] > 0) || (uv[k] >= uvMax_[k] && g[k] < 0)) {
+        g[k] = 0.0;
+        h.row(k).setZero();
+        h.col(k).setZero();
+        h(k, k) = scale;
+      }
+    }
     bool improved = false;
     for (int attempt = 0; attempt < 12; ++attempt) {
       Eigen::Matrix2d m = h;
@@ -319,27 +511,43 @@ bool GmshSurface::newton(const Vec3& p, Vec2& uv) const {
         continue;
       }
       const Vec2 unwrapped = clamp(uv + step);
-      const double moved = (su * (unwrapped - uv).x() + sv * (unwrapped - uv).y()).norm();
+      const Vec2 d = unwrapped - uv;
+      const double moved = (e.su * d.x() + e.sv * d.y()).norm();
+      // The next step would not move the point: e is the answer, with no
+      // further evaluation. (Damped, such a step means stalled, not converged.)
+      if (moved < tol && (lambda < 1e-3 || attempt == 0)) return finish(true);
       // Evaluate inside the bounds: a closed but non-periodic BSpline (a sphere
       // from Rhino) would extrapolate past them.
-      const Vec2 next = wrap(unwrapped);
-      b.uv[0] = next.x();
-      b.uv[1] = next.y();
-      gmsh::model::getValue(2, tag_, b.uv, b.x);
-      const double nr2 = (vec(b.x) - p).squaredNorm();
-      if (nr2 <= r2 * (1 + 1e-12) + tol * tol) {
-        uv = next;
+      value(wrap(unwrapped), trial);
+      const double nrn = (trial.x - p).norm();
+      // Not farther, up to the roundoff of the evaluation: near the answer the
+      // distance stops decreasing and a strict test would reject every step.
+      if (nrn <= rn + tol) {
+        derivatives(trial);
+        // Secant pair of the curvature term: the change of J^T r along the
+        // step, with r at the new point (structured quasi-Newton, Dennis-Gay-
+        // Welsch); PSB keeps the 2x2 estimate symmetric.
+        const Vec3 nr = trial.x - p;
+        const Vec2 y((trial.su - e.su).dot(nr), (trial.sv - e.sv).dot(nr));
+        const double ss = d.squaredNorm();
+        if (ss > 0 && y.allFinite()) {
+          const Vec2 res = y - curvature * d;
+          curvature += (res * d.transpose() + d * res.transpose()) / ss -
+                       (res.dot(d) / (ss * ss)) * (d * d.transpose());
+        }
+        uv = trial.uv;
+        e = trial;
         lambda *= 0.1;
+        if (lambda < 1e-12) lambda = 0.0;
         improved = true;
-        if (moved < tol) return true;
         break;
       }
       lambda = std::max(1e-6, 10 * lambda);
     }
-    if (!improved) return g.norm() <= 1e-9 * std::sqrt(scale) * std::max(r.norm(), tol);
-    if (g.norm() <= 1e-14 * std::sqrt(scale) * std::max(1.0, box_.diagonal())) return true;
+    // No step helps: a minimum up to roundoff if the gradient says so.
+    if (!improved) return finish(g.norm() <= std::sqrt(scale) * (1e-9 * rn + tol));
   }
-  return false;
+  return finish(false);
 }
 
 Vec2 GmshSurface::nearestNodeUV(const Vec3& p) const {
@@ -359,7 +567,9 @@ SurfacePoint GmshSurface::closestPoint(const Vec3& p, const Vec2* hint) const {
   counters_->queries.fetch_add(1, std::memory_order_relaxed);
   const Vec2 start = hint ? *hint : nearestNodeUV(p);
   Vec2 uv = start;
-  bool ok = newton(p, uv);
+  Local e;
+  bool ok = newton(p, uv, e);
+  bool fresh = true;  // e is the evaluation at uv
   if (!ok) {
     counters_->newtonFailures.fetch_add(1, std::memory_order_relaxed);
     // Global OCC projection: right point but zero uv (Gmsh 4.8.4), hence the
@@ -370,12 +580,23 @@ SurfacePoint GmshSurface::closestPoint(const Vec3& p, const Vec2* hint) const {
     b.xyz[2] = p.z();
     try {
       gmsh::model::getClosestPoint(2, tag_, b.xyz, b.closest, b.param);
-      gmsh::model::getParametrization(2, tag_, b.closest, b.param);
-      Vec2 global(b.param[0], b.param[1]);
-      // Keep the image of the period next to the hint: continuity of uv.
-      global = blendParameters(start, global, 1.0);
-      if (newton(p, global) || (evaluate(global).x - p).norm() < (evaluate(uv).x - p).norm())
-        uv = global;
+      // Its uv by our own Newton onto that (on-surface) point from the nearest
+      // initial node: Gmsh's getParametrization recurses for minutes on some
+      // faces (crankarm) and throws on others.
+      const Vec3 closest = vec(b.closest);
+      Vec2 global = nearestNodeUV(closest);
+      Local g;
+      newton(closest, global, g);
+      if ((g.x - closest).norm() < 1e-6 * std::max(1.0, box_.diagonal())) {
+        // Keep the image of the period next to the hint: continuity of uv.
+        global = blendParameters(start, global, 1.0);
+        if (newton(p, global, g) || (g.x - p).norm() < (e.x - p).norm()) {
+          if ((g.x - p).norm() <= (e.x - p).norm()) {
+            uv = global;
+            e = g;
+          }
+        }
+      }
     } catch (const std::string&) {
     }
   }
@@ -395,8 +616,9 @@ SurfacePoint GmshSurface::closestPoint(const Vec3& p, const Vec2* hint) const {
       (inside(mid) ? in : out) = mid;
     }
     uv = wrap(in);
+    fresh = false;
   }
-  return evaluate(uv);
+  return fresh ? pointFrom(e) : evaluate(uv);
 }
 
 }  // namespace remesh6d

@@ -32,31 +32,49 @@ class GmshSurface : public Surface {
   // Counters of the slow paths, for the report on per-query costs.
   struct Counters {
     std::atomic<long> queries{0}, newtonFailures{0}, insideCalls{0}, trimmed{0};
+    std::atomic<long> iterations{0}, secondDerivatives{0}, parityTests{0};
   };
   const Counters& counters() const { return *counters_; }
 
  private:
+  // What one getValue + getDerivative gives at uv: a Newton iterate, and with
+  // Su x Sv the normal, so an answer needs no further Gmsh call.
+  struct Local {
+    Vec2 uv = Vec2::Zero();
+    Vec3 x = Vec3::Zero(), su = Vec3::Zero(), sv = Vec3::Zero();
+  };
+  void value(const Vec2& uv, Local& e) const;
+  void derivatives(Local& e) const;
+  SurfacePoint pointFrom(const Local& e) const;
+
   Vec2 wrap(Vec2 uv) const;   // into the parameter bounds along periodic directions
   Vec2 clamp(Vec2 uv) const;  // into the bounds along the other directions
-  bool newton(const Vec3& p, Vec2& uv) const;
+  bool newton(const Vec3& p, Vec2& uv, Local& e) const;
   Vec2 nearestNodeUV(const Vec3& p) const;
   Vec3 normalAt(const Vec2& uv) const;
   int cellOf(const Vec2& uv) const;
   // 1: the uv segment a -> b (b next to a, not wrapped) crosses a trim curve;
   // 0: it does not; -1: too long to tell from the cells.
   int crossesTrim(const Vec2& a, const Vec2& b) const;
+  // Inside test near a trim curve without isInside: the parity of the sampled
+  // trim segments crossed on the way to the nearest classified cell of the same
+  // row or column. -1 when no such cell is within reach.
+  int parityInside(const Vec2& uv) const;
   void addSegment(const Vec2& a, const Vec2& b);
 
   int tag_;
   int normalSign_;
+  // getNormal = frameSign_ * (Su x Sv) / |Su x Sv| (OCC flips reversed faces):
+  // measured once, so that queries take the normal from their own derivatives.
+  int frameSign_ = 1;
   bool periodicU_, periodicV_;
   Vec2 uvMin_, uvMax_;
   BoundingBox box_;
   std::vector<Vec3> nodeX_;
   std::vector<Vec2> nodeUV_;
   // Trimming cache on a uv grid: 0 unknown, 1 inside, 2 outside, 3 near a trim
-  // curve (always asks Gmsh). isInside costs 3-60 us, Newton about 1 us, so the
-  // cache answers away from the boundary and Gmsh decides near it.
+  // curve (decided by parityInside). isInside costs 3 us to milliseconds, Newton
+  // about 1 us, so neither region asks Gmsh on the hot path.
   static constexpr int kGrid = 256;
   std::unique_ptr<std::atomic<signed char>[]> cells_;
   // The sampled trim curves as uv segments, filed under every cell near them,
@@ -64,7 +82,14 @@ class GmshSurface : public Surface {
   // stays on the side of its start, with no isInside call (3-165 us each).
   struct Segment {
     Vec2 a, b;
+    long id;  // the same sampled segment in the same period image: counted once
   };
+  long segmentCount_ = 0;
+  // isInside is unbounded in cost (minutes on crankarm's faces with many
+  // edges): where the cheap rules cannot answer, at most this many calls per
+  // surface; past it the face's parameter box decides.
+  static constexpr long kInsideBudget = 2000;
+  mutable std::atomic<long> insideLeft_{kInsideBudget};
   std::unordered_map<int, std::vector<Segment>> segments_;
   std::unique_ptr<Counters> counters_;
 };

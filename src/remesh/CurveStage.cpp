@@ -42,6 +42,7 @@ class CurveMetric {
 std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const CurveSide*>& sides,
                                      std::vector<CurveNode> nodes, const RemeshOptions& options) {
   const double longLength = 1.5 * options.targetLength;
+  const double shortLength = 0.5 * options.targetLength;
   const CurveMetric metric(curve, sides, options.normalWeight());
   const std::size_t ns = metric.numSides();
   auto normalsOf = [&](const std::vector<CurveNode>& list) {
@@ -54,62 +55,54 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
     return n;
   };
 
-  // Split every edge longer than `limit` at the curve point closest to its midpoint.
+  // Split: every edge longer than 1.5 L at the curve point closest to its midpoint.
   std::vector<Vec3> normals = normalsOf(nodes);
-  auto refine = [&](double limit) {
-    for (bool changed = true; changed;) {
-      changed = false;
-      std::vector<CurveNode> out{nodes.front()};
-      std::vector<Vec3> outNormals(normals.begin(), normals.begin() + ns);
-      for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
-        if (metric.length(nodes[i], &normals[i * ns], nodes[i + 1], &normals[(i + 1) * ns]) >
-                limit &&
-            (nodes[i].x - nodes[i + 1].x).norm() >= 2.0 * options.minEdgeLength) {
-          const double hint = 0.5 * (nodes[i].t + nodes[i + 1].t);
-          const CurvePoint p = curve.closestPoint(0.5 * (nodes[i].x + nodes[i + 1].x), &hint);
-          // Keep the parameter strictly between its neighbours (a closest point can
-          // jump on a curve that nearly touches itself).
-          const double lo = std::min(nodes[i].t, nodes[i + 1].t);
-          const double hi = std::max(nodes[i].t, nodes[i + 1].t);
-          const CurveNode mid =
-              p.t > lo && p.t < hi ? CurveNode{p.x, p.t} : CurveNode{curve.evaluate(hint).x, hint};
-          out.push_back(mid);
-          metric.normals(mid, outNormals);
-          if (sides.empty()) outNormals.push_back(Vec3::Zero());
-          changed = true;
-        }
-        out.push_back(nodes[i + 1]);
-        outNormals.insert(outNormals.end(), normals.begin() + (i + 1) * ns,
-                          normals.begin() + (i + 2) * ns);
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<CurveNode> out{nodes.front()};
+    std::vector<Vec3> outNormals(normals.begin(), normals.begin() + ns);
+    for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
+      if (metric.length(nodes[i], &normals[i * ns], nodes[i + 1], &normals[(i + 1) * ns]) >
+          longLength) {
+        const double hint = 0.5 * (nodes[i].t + nodes[i + 1].t);
+        const CurvePoint p = curve.closestPoint(0.5 * (nodes[i].x + nodes[i + 1].x), &hint);
+        // Keep the parameter strictly between its neighbours (a closest point can
+        // jump on a curve that nearly touches itself).
+        const double lo = std::min(nodes[i].t, nodes[i + 1].t);
+        const double hi = std::max(nodes[i].t, nodes[i + 1].t);
+        const CurveNode mid =
+            p.t > lo && p.t < hi ? CurveNode{p.x, p.t} : CurveNode{curve.evaluate(hint).x, hint};
+        out.push_back(mid);
+        metric.normals(mid, outNormals);
+        if (sides.empty()) outNormals.push_back(Vec3::Zero());
+        changed = true;
       }
-      nodes.swap(out);
-      normals.swap(outNormals);
+      out.push_back(nodes[i + 1]);
+      outNormals.insert(outNormals.end(), normals.begin() + (i + 1) * ns,
+                        normals.begin() + (i + 2) * ns);
     }
-  };
-
-  // Equal 6D spacing: on a polyline fine enough to measure the curve's 6D length
-  // (edges below L / 4), place round(length / L) edges of equal 6D length. The
-  // greedy merge we had (drop a node next to an edge shorter than L / 2) left
-  // neighbouring border edges from 0.5 L to 1.35 L, and the triangles on them bad.
-  refine(0.25 * options.targetLength);
-  std::vector<double> arc(nodes.size(), 0.0);
-  for (std::size_t i = 0; i + 1 < nodes.size(); ++i)
-    arc[i + 1] =
-        arc[i] + metric.length(nodes[i], &normals[i * ns], nodes[i + 1], &normals[(i + 1) * ns]);
-  const double total = arc.back();
-  const long edges = std::max(1L, std::lround(total / options.targetLength));
-  std::vector<CurveNode> sampled{nodes.front()};
-  for (std::size_t k = 1, i = 0; k < static_cast<std::size_t>(edges); ++k) {
-    const double s = total * static_cast<double>(k) / static_cast<double>(edges);
-    while (i + 2 < nodes.size() && arc[i + 1] < s) ++i;
-    const double w = arc[i + 1] > arc[i] ? (s - arc[i]) / (arc[i + 1] - arc[i]) : 0.5;
-    const double t = nodes[i].t + std::clamp(w, 0.0, 1.0) * (nodes[i + 1].t - nodes[i].t);
-    sampled.push_back(CurveNode{curve.evaluate(t).x, t});
+    nodes.swap(out);
+    normals.swap(outNormals);
   }
-  sampled.push_back(nodes.back());
-  nodes.swap(sampled);
-  normals = normalsOf(nodes);
-  refine(longLength);  // a safeguard: equal spacing leaves every edge near L
+
+  // Merge: drop an interior node next to a short edge when the merged edge is
+  // not long. Greedy left to right, repeated until nothing changes.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 1; i + 1 < nodes.size(); ++i) {
+      const Vec3* nPrev = &normals[(i - 1) * ns];
+      const Vec3* nHere = &normals[i * ns];
+      const Vec3* nNext = &normals[(i + 1) * ns];
+      const bool shortSide = metric.length(nodes[i - 1], nPrev, nodes[i], nHere) < shortLength ||
+                             metric.length(nodes[i], nHere, nodes[i + 1], nNext) < shortLength;
+      if (!shortSide || metric.length(nodes[i - 1], nPrev, nodes[i + 1], nNext) > longLength)
+        continue;
+      nodes.erase(nodes.begin() + static_cast<std::ptrdiff_t>(i));
+      normals.erase(normals.begin() + static_cast<std::ptrdiff_t>(i * ns),
+                    normals.begin() + static_cast<std::ptrdiff_t>((i + 1) * ns));
+      changed = true;
+    }
+  }
   return nodes;
 }
 

@@ -20,7 +20,7 @@ TEST_CASE("per-query cost of GmshSurface / GmshCurve" * doctest::skip()) {
     loadCadFile(path);
     makeInitialMesh(path, 0.0);
     const CadModelData model = extractModel();
-    long queries = 0, fallbacks = 0, insideCalls = 0;
+    long queries = 0, fallbacks = 0, insideCalls = 0, iterations = 0;
     double seconds = 0.0;
     for (const auto& patch : model.patches) {
       const GmshSurface surface(patch);
@@ -39,6 +39,7 @@ TEST_CASE("per-query cost of GmshSurface / GmshCurve" * doctest::skip()) {
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       fallbacks += surface.counters().newtonFailures;
       insideCalls += surface.counters().insideCalls;
+      iterations += surface.counters().iterations;
     }
     double curveSeconds = 0.0;
     long curveQueries = 0;
@@ -56,7 +57,9 @@ TEST_CASE("per-query cost of GmshSurface / GmshCurve" * doctest::skip()) {
     }
     MESSAGE(std::string(name) << ": surface closestPoint "
                               << 1e6 * seconds / static_cast<double>(queries) << " us/query ("
-                              << queries << " queries, " << fallbacks << " global fallbacks, "
+                              << queries << " queries, "
+                              << static_cast<double>(iterations) / static_cast<double>(queries)
+                              << " Newton iterations/query, " << fallbacks << " global fallbacks, "
                               << insideCalls << " isInside calls); curve closestPoint "
                               << 1e6 * curveSeconds /
                                      static_cast<double>(std::max(1L, curveQueries))
