@@ -8,6 +8,18 @@
 
 namespace remesh6d {
 
+namespace {
+std::string jsonEscape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (static_cast<unsigned char>(c) < 0x20) continue;  // no control characters in paths
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+}  // namespace
+
 void printSummary(std::ostream& out, const RunSummary& s) {
   const QualitySummary& q = s.quality;
   out << std::fixed;
@@ -49,7 +61,8 @@ void writeJsonReport(const std::string& path, const RunSummary& s) {
     if (!f) throw std::runtime_error(path + ": cannot write the report");
     const QualitySummary& q = s.quality;
     f << std::setprecision(10);
-    f << "{\n  \"input\": \"" << s.input << "\",\n  \"output\": \"" << s.output << "\",\n";
+    f << "{\n  \"input\": \"" << jsonEscape(s.input) << "\",\n  \"output\": \""
+      << jsonEscape(s.output) << "\",\n";
     f << "  \"options\": {\"L\": " << s.options.targetLength << ", \"s\": " << s.options.anisotropy
       << ", \"h\": " << s.options.scale << ", \"theta_min\": " << s.options.minAngleDeg
       << ", \"I\": " << s.options.outerIterations << ", \"J\": " << s.options.collapseIterations
@@ -60,9 +73,13 @@ void writeJsonReport(const std::string& path, const RunSummary& s) {
     f << "  \"min_6d_angle\": " << q.minAngleDeg
       << ",\n  \"mean_min_6d_angle\": " << q.meanMinAngleDeg << ",\n  \"inverted\": " << q.inverted
       << ",\n";
-    f << "  \"edge_length_over_L\": {\"min\": " << q.lengthMin << ", \"p05\": " << q.lengthP05
-      << ", \"median\": " << q.lengthMedian << ", \"p95\": " << q.lengthP95
-      << ", \"max\": " << q.lengthMax << ", \"fraction_in_0.5_1.5\": " << q.lengthFractionInRange
+    f << "  \"edge_length_over_L\": {\"min\": " << q.lengthMin;
+    if (s.lengthPercentiles)
+      f << ", \"p05\": " << q.lengthP05 << ", \"median\": " << q.lengthMedian
+        << ", \"p95\": " << q.lengthP95;
+    else  // summed over patches: only min, max and the fraction are exact
+      f << ", \"p05\": null, \"median\": null, \"p95\": null";
+    f << ", \"max\": " << q.lengthMax << ", \"fraction_in_0.5_1.5\": " << q.lengthFractionInRange
       << "},\n";
     f << "  \"operations\": {\"flips\": " << s.stats.flips << ", \"splits\": " << s.stats.splits
       << ", \"collapses\": " << s.stats.collapses << ", \"moves\": " << s.stats.moves
