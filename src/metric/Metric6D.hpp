@@ -51,6 +51,19 @@ class Metric6D {
     return angleFromSquares(lc, la, lb);
   }
 
+  // Cosine of the smallest 6D angle: the same order as minAngle reversed, without
+  // the acos, for the hot comparisons ("does this flip or move raise the smallest
+  // angle?").
+  double minAngleCosine(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb, const Vec3& c,
+                        const Vec3& nc) const {
+    const double la = squaredLength(b, nb, c, nc);
+    const double lb = squaredLength(c, nc, a, na);
+    const double lc = squaredLength(a, na, b, nb);
+    if (la <= lb && la <= lc) return cosineFromSquares(la, lb, lc);
+    if (lb <= lc) return cosineFromSquares(lb, lc, la);
+    return cosineFromSquares(lc, la, lb);
+  }
+
   // Area of the lifted triangle in R^6 (Lagrange identity, valid in any dimension).
   double area(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb, const Vec3& c,
               const Vec3& nc) const {
@@ -61,11 +74,15 @@ class Metric6D {
   }
 
  private:
-  // Angle opposite the side of squared length s0, by the law of cosines.
-  static double angleFromSquares(double s0, double s1, double s2) {
+  // Cosine of the angle opposite the side of squared length s0 (law of cosines);
+  // 1 (a zero angle) for a degenerate triangle.
+  static double cosineFromSquares(double s0, double s1, double s2) {
     const double denom = 2.0 * std::sqrt(s1 * s2);
-    if (denom <= 0.0) return 0.0;
-    return std::acos(std::clamp((s1 + s2 - s0) / denom, -1.0, 1.0));
+    if (denom <= 0.0) return 1.0;
+    return std::clamp((s1 + s2 - s0) / denom, -1.0, 1.0);
+  }
+  static double angleFromSquares(double s0, double s1, double s2) {
+    return std::acos(cosineFromSquares(s0, s1, s2));
   }
 
   double w2_;

@@ -46,11 +46,12 @@ void PatchRemesher::flipEdges() {
       const bool conditionA = isFaceInverted(f) || isFaceInverted(g);
       bool conditionB = false;
       if (!conditionA) {
-        const double before = std::min(minAngle(x, y, c), minAngle(y, x, d));
-        const double after = std::min(minAngle(c, d, y), minAngle(d, c, x));
+        // Compared as cosines: a larger smallest angle is a smaller largest cosine.
+        const double before = std::max(minAngleCosine(x, y, c), minAngleCosine(y, x, d));
+        const double after = std::max(minAngleCosine(c, d, y), minAngleCosine(d, c, x));
         // A quality flip may not make an edge that SAMPLING would split again: on
         // a curved patch that would undo the split that made c or d, forever.
-        conditionB = after > before + kAngleGain;
+        conditionB = after < before - kAngleGain;
         if (conditionB && length(c, d) > std::max(longLength_, length(x, y))) {
           conditionB = false;
           ++stats_.flipRefusedLength;

@@ -46,6 +46,11 @@ bool PatchRemesher::isFaceInverted(Index f) {
   return inverted;
 }
 
+double PatchRemesher::minAngleCosine(Index a, Index b, Index c) const {
+  return metric_.minAngleCosine(mesh_.position(a), mesh_.normal(a), mesh_.position(b),
+                                mesh_.normal(b), mesh_.position(c), mesh_.normal(c));
+}
+
 double PatchRemesher::minAngle(Index a, Index b, Index c) const {
   return metric_.minAngle(mesh_.position(a), mesh_.normal(a), mesh_.position(b), mesh_.normal(b),
                           mesh_.position(c), mesh_.normal(c));

@@ -39,6 +39,7 @@ class PatchRemesher {
   bool isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
                     const Vec3& pc, const Vec2& uvc) const;
   double minAngle(Index a, Index b, Index c) const;
+  double minAngleCosine(Index a, Index b, Index c) const;  // for comparisons
   double length(Index a, Index b) const;
   double faceMinAngle(Index f) const;
 

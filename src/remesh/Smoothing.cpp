@@ -24,14 +24,14 @@ bool PatchRemesher::smoothVertex(Index v) {
   const TriMesh::Vertex& vv = mesh_.vertex(v);
   Vec3 target = Vec3::Zero();
   double weight = 0.0;
-  double before = kPi;
+  double before = -1.0;  // largest cosine of a smallest angle: compared, never acos'd
   mesh_.forEachOutgoing(v, [&](Index h) {
     const Index b = mesh_.to(h), c = mesh_.from(TriMesh::prev(h));
     const Vec3 &pb = mesh_.position(b), &pc = mesh_.position(c);
     const double area = metric_.area(vv.x, vv.n, pb, mesh_.normal(b), pc, mesh_.normal(c));
     target += area * (vv.x + pb + pc) / 3.0;
     weight += area;
-    before = std::min(before, minAngle(v, b, c));
+    before = std::max(before, minAngleCosine(v, b, c));
   });
   if (!(weight > 0.0)) return false;
   target /= weight;
@@ -41,13 +41,13 @@ bool PatchRemesher::smoothVertex(Index v) {
   const SurfacePoint q = surface_.closestPoint(goal, &hint);
 
   // The cheap test first: the smallest 6D angle must improve.
-  double after = kPi;
+  double after = -1.0;
   mesh_.forEachOutgoing(v, [&](Index h) {
     const Index b = mesh_.to(h), c = mesh_.from(TriMesh::prev(h));
-    after = std::min(after, metric_.minAngle(q.x, q.n, mesh_.position(b), mesh_.normal(b),
-                                             mesh_.position(c), mesh_.normal(c)));
+    after = std::max(after, metric_.minAngleCosine(q.x, q.n, mesh_.position(b), mesh_.normal(b),
+                                                   mesh_.position(c), mesh_.normal(c)));
   });
-  if (!(after > before)) return false;
+  if (!(after < before)) return false;
   bool inverted = false;
   mesh_.forEachOutgoing(v, [&](Index h) {
     if (inverted) return;
