@@ -43,17 +43,11 @@ class Metric6D {
   // Smallest 6D angle (radians): the one opposite the shortest edge.
   double minAngle(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb, const Vec3& c,
                   const Vec3& nc) const {
-    const double la = squaredLength(b, nb, c, nc);
-    const double lb = squaredLength(c, nc, a, na);
-    const double lc = squaredLength(a, na, b, nb);
-    if (la <= lb && la <= lc) return angleFromSquares(la, lb, lc);
-    if (lb <= lc) return angleFromSquares(lb, lc, la);
-    return angleFromSquares(lc, la, lb);
+    return std::acos(minAngleCosine(a, na, b, nb, c, nc));
   }
 
-  // Cosine of the smallest 6D angle: the same order as minAngle reversed, without
-  // the acos, for the hot comparisons ("does this flip or move raise the smallest
-  // angle?").
+  // Cosine of the smallest 6D angle, without the acos, for the hot comparisons
+  // ("does this flip or move raise the smallest angle?").
   double minAngleCosine(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb, const Vec3& c,
                         const Vec3& nc) const {
     const double la = squaredLength(b, nb, c, nc);
