@@ -424,23 +424,40 @@ SurfacePoint GmshSurface::pointFrom(const Local& e) const {
 
 Vec3 GmshSurface::normalAt(const Vec2& uv) const {
   Buffers& b = buffers();
-  b.uv[0] = uv.x();
-  b.uv[1] = uv.y();
-  gmsh::model::getNormal(tag_, b.uv, b.n);
-  gmsh::model::getDerivative(2, tag_, b.uv, b.d1);
-  Vec3 n = vec(b.n);
-  if (n.allFinite() && n.norm() > 0.5 && !isSingular(b.d1)) return normalSign_ * n.normalized();
-  // Singular point (pole, apex): the normal of a point slightly inside the
-  // parameter box is the limit the patch approaches there.
-  const Vec2 centre = 0.5 * (uvMin_ + uvMax_);
-  for (double eps : {1e-6, 1e-4, 1e-2}) {
-    const Vec2 q = uv + eps * (centre - uv);
+  const auto regularNormal = [&](const Vec2& q, Vec3& n) {
     b.uv[0] = q.x();
     b.uv[1] = q.y();
     gmsh::model::getNormal(tag_, b.uv, b.n);
     gmsh::model::getDerivative(2, tag_, b.uv, b.d1);
     n = vec(b.n);
-    if (n.allFinite() && n.norm() > 0.5 && !isSingular(b.d1)) return normalSign_ * n.normalized();
+    if (!(n.allFinite() && n.norm() > 0.5 && !isSingular(b.d1))) return false;
+    n = normalSign_ * n.normalized();
+    return true;
+  };
+  Vec3 n;
+  if (regularNormal(uv, n)) return n;
+  // Singular parametrization: one direction of (u, v) collapses to a point.
+  // A sphere's pole has a normal, the same limit all along the collapsed line;
+  // a cone's apex has none: the normals along it spread by the cone's angle.
+  // Points just off that line tell them apart; an apex gets the zero normal
+  // (Metric6D: a conical point).
+  const int along = vec(b.d1, 0).squaredNorm() < vec(b.d1, 1).squaredNorm() ? 0 : 1;
+  const int across = 1 - along;
+  const Vec2 span = uvMax_ - uvMin_;
+  const double inward = uv[across] < 0.5 * (uvMin_[across] + uvMax_[across]) ? 1.0 : -1.0;
+  for (double eps : {1e-6, 1e-4, 1e-2}) {
+    Vec3 first = Vec3::Zero();
+    bool have = false, spread = false;
+    for (int k = 0; k < 8; ++k) {
+      Vec2 q = uv;
+      q[along] = uvMin_[along] + (k + 0.5) / 8.0 * span[along];
+      q[across] += inward * eps * span[across];
+      if (!regularNormal(q, n)) continue;
+      if (!have) first = n;
+      have = true;
+      if ((n - first).norm() > 1e-2) spread = true;
+    }
+    if (have) return spread ? Vec3::Zero() : first;
   }
   return Vec3::UnitZ();
 }

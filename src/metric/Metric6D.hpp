@@ -1,5 +1,12 @@
 // The 6D embedding of Section 4.1: Phi(x) = (x, h s n(x)). Lengths and angles of
 // the 3D mesh are measured on the lifted points; with h s = 0 they are the 3D ones.
+//
+// A zero normal marks a conical point (a cone's apex): the surface has no normal
+// there, and the normals of its neighbourhood differ by up to twice the half
+// angle, so no 6D edge into it could ever be short. Its lift along an edge is
+// the limit along that edge, which on a cone's generator is the other end's
+// normal: an edge into such a point has its 3D length. Angles and areas are
+// then built from the three side lengths, so each triangle stays consistent.
 #pragma once
 
 #include <algorithm>
@@ -16,9 +23,11 @@ class Metric6D {
  public:
   explicit Metric6D(double normalWeight) : w2_(normalWeight * normalWeight) {}
 
-  // |Phi(a) - Phi(b)|^2 for points a, b with unit normals na, nb.
+  // |Phi(a) - Phi(b)|^2 for points a, b with unit normals na, nb (or a zero one).
   double squaredLength(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb) const {
-    return (a - b).squaredNorm() + w2_ * (na - nb).squaredNorm();
+    // |na|^2 |nb|^2 is 1 for unit normals and 0 at a conical point.
+    return (a - b).squaredNorm() +
+           w2_ * na.squaredNorm() * nb.squaredNorm() * (na - nb).squaredNorm();
   }
   double length(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb) const {
     return std::sqrt(squaredLength(a, na, b, nb));
@@ -26,7 +35,8 @@ class Metric6D {
   // 6D dot product of Phi(b) - Phi(a) and Phi(c) - Phi(a).
   double dot(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb, const Vec3& c,
              const Vec3& nc) const {
-    return (b - a).dot(c - a) + w2_ * (nb - na).dot(nc - na);
+    return 0.5 * (squaredLength(a, na, b, nb) + squaredLength(a, na, c, nc) -
+                  squaredLength(b, nb, c, nc));
   }
 
   // The three 6D angles (radians) of triangle abc, at a, b and c.
@@ -58,12 +68,13 @@ class Metric6D {
     return cosineFromSquares(lc, la, lb);
   }
 
-  // Area of the lifted triangle in R^6 (Lagrange identity, valid in any dimension).
+  // Area of the lifted triangle in R^6 from its squared sides (Lagrange's
+  // identity |u|^2 |v|^2 - (u.v)^2 with u.v by the law of cosines).
   double area(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb, const Vec3& c,
               const Vec3& nc) const {
     const double uu = squaredLength(a, na, b, nb);
     const double vv = squaredLength(a, na, c, nc);
-    const double uv = dot(a, na, b, nb, c, nc);
+    const double uv = 0.5 * (uu + vv - squaredLength(b, nb, c, nc));
     return 0.5 * std::sqrt(std::max(0.0, uu * vv - uv * uv));
   }
 

@@ -76,6 +76,31 @@ TEST_CASE("sphere: exact projection, poles, outward normal") {
   }
 }
 
+TEST_CASE("cone: the apex has no normal (zero), a sphere's pole has its own") {
+  GmshSession session(0);
+  const CadModelData model =
+      test::buildMeshAndExtract("cone", [] { gmsh::model::occ::addCone(0, 0, 0, 0, 0, 2, 1, 0); });
+  const CadPatch& side = test::patchOfType(model, "Cone");
+  const GmshSurface surface(side);
+  const CadPatch::Node* apex = nullptr;
+  for (const auto& n : side.nodes)
+    if ((n.x - Vec3(0, 0, 2)).norm() < 1e-9) apex = &n;
+  REQUIRE(apex != nullptr);
+  CHECK(surface.evaluate(apex->uv).n.norm() == 0.0);
+  // Elsewhere on the cone the normal is the exact one, (cos, sin, 1/2) / |.|.
+  const SurfacePoint q = surface.closestPoint(Vec3(0.6, 0.0, 1.0), nullptr);
+  CHECK(q.n.dot(Vec3(1.0, 0.0, 0.5).normalized()) > 1 - 1e-9);
+
+  const CadModelData ball =
+      test::buildMeshAndExtract("sphere", [] { gmsh::model::occ::addSphere(0, 0, 0, 2); });
+  const GmshSurface sphere(ball.patches[0]);
+  for (const auto& n : ball.patches[0].nodes)
+    if (std::abs(std::abs(n.x.z()) - 2.0) < 1e-9) {
+      CAPTURE(n.x.transpose());
+      CHECK(sphere.evaluate(n.uv).n.dot(n.x.normalized()) > 1 - 1e-6);
+    }
+}
+
 TEST_CASE("box: every patch is oriented outward") {
   GmshSession session(0);
   const CadModelData model =

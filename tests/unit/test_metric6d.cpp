@@ -155,3 +155,24 @@ TEST_CASE("metric6d: area6 of a mesh sums the lifted triangles") {
   // L for n triangles of area sqrt(3)/4 L^2: with A6 = sqrt 3 and n = 4, L = 1.
   CHECK(lengthForTriangleCount(std::sqrt(3.0), 4) == doctest::Approx(1.0).epsilon(kTol));
 }
+
+TEST_CASE(
+    "metric6d: a conical point (zero normal) lifts along each edge with its neighbour's normal") {
+  // Apex a at the origin, no normal; b and c on a cone with different normals.
+  const Vec3 a(0, 0, 0), none(0, 0, 0), b(3, 0, 0), nb(0, 0, 1), c(0, 4, 0), nc(1, 0, 0);
+  const Metric6D m(2.0);
+  // Edges into the apex keep their 3D length; b-c has 25 + 4 * 2 = 33.
+  CHECK(m.squaredLength(a, none, b, nb) == doctest::Approx(9.0).epsilon(kTol));
+  CHECK(m.squaredLength(c, nc, a, none) == doctest::Approx(16.0).epsilon(kTol));
+  CHECK(m.squaredLength(b, nb, c, nc) == doctest::Approx(33.0).epsilon(kTol));
+  // The triangle is the planar one with sides 3, 4, sqrt(33): the angle at the
+  // apex from the law of cosines, its area (1/2) 3 4 sin(angle).
+  const double cosA = (9.0 + 16.0 - 33.0) / (2.0 * 3.0 * 4.0);
+  double angles[3];
+  m.angles(a, none, b, nb, c, nc, angles);
+  CHECK(angles[0] == doctest::Approx(std::acos(cosA)).epsilon(kTol));
+  CHECK(angles[0] + angles[1] + angles[2] == doctest::Approx(kPi).epsilon(kTol));
+  CHECK(m.area(a, none, b, nb, c, nc) ==
+        doctest::Approx(6.0 * std::sqrt(1.0 - cosA * cosA)).epsilon(1e-12));
+  CHECK(m.dot(a, none, b, nb, c, nc) == doctest::Approx(3.0 * 4.0 * cosA).epsilon(kTol));
+}
