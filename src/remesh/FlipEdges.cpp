@@ -12,7 +12,7 @@
 // paper, so a flip budget bounds every call; hitting it is counted.
 //
 // One addition to (b): the new edge may not be longer than both 1.5 L and the old
-// edge (see below); on a plane with a large L this is Lawson's flip unchanged.
+// edge (see below), except at s = 0 on a flat quad, where the flip is Lawson's.
 #include <algorithm>
 
 #include "remesh/PatchRemesher.hpp"
@@ -50,9 +50,14 @@ void PatchRemesher::flipEdges() {
         const double before = std::max(minAngleCosine(x, y, c), minAngleCosine(y, x, d));
         const double after = std::max(minAngleCosine(c, d, y), minAngleCosine(d, c, x));
         // A quality flip may not make an edge that SAMPLING would split again: on
-        // a curved patch that would undo the split that made c or d, forever.
+        // a curved patch that would undo the split that made c or d, forever. That
+        // needs a bulging quad; on a flat one at s = 0 the flip is Lawson's, whose
+        // insertions end (and stay Delaunay). At s > 0 a flat quad keeps the rule:
+        // there Delaunay's long edges grade the flat regions next to the fronts
+        // down (f4 at s = 25, L = 0.5: 160,147 triangles instead of 144,469).
         conditionB = after < before - kAngleGain;
-        if (conditionB && length(c, d) > std::max(longLength_, length(x, y))) {
+        if (conditionB && length(c, d) > std::max(longLength_, length(x, y)) &&
+            !(options_.normalWeight() == 0.0 && isFlatQuad(x, y, c, d))) {
           conditionB = false;
           ++stats_.flipRefusedLength;
         }

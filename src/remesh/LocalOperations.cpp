@@ -8,6 +8,11 @@
 
 namespace remesh6d {
 
+namespace {
+// Flat up to rounding: heights below 1e-6 of the edge lengths.
+constexpr double kFlatTolerance = 1e-12;
+}  // namespace
+
 PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const RemeshOptions& options)
     : mesh_(mesh),
       surface_(surface),
@@ -17,6 +22,7 @@ PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const Remesh
       longLength_(1.5 * options.targetLength),
       shortLength_(0.5 * options.targetLength),
       minAngle_(options.minAngleDeg * kDegree),
+      cosHalfMinAngle_(std::cos(0.5 * options.minAngleDeg * kDegree)),
       maxAngle_((180.0 - 2.0 * options.minAngleDeg) * kDegree) {}
 
 bool PatchRemesher::isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
@@ -54,6 +60,24 @@ double PatchRemesher::minAngleCosine(Index a, Index b, Index c) const {
 double PatchRemesher::minAngle(Index a, Index b, Index c) const {
   return metric_.minAngle(mesh_.position(a), mesh_.normal(a), mesh_.position(b), mesh_.normal(b),
                           mesh_.position(c), mesh_.normal(c));
+}
+
+bool PatchRemesher::isFlatQuad(Index a, Index b, Index c, Index d) const {
+  // The Gram determinant of b - a, c - a, d - a in R^6 is the squared volume of the
+  // tetrahedron; relative to the three squared lengths it is a squared height ratio.
+  const Vec3 &pa = mesh_.position(a), &na = mesh_.normal(a);
+  const Vec3 &pb = mesh_.position(b), &nb = mesh_.normal(b);
+  const Vec3 &pc = mesh_.position(c), &nc = mesh_.normal(c);
+  const Vec3 &pd = mesh_.position(d), &nd = mesh_.normal(d);
+  const double g11 = metric_.squaredLength(pa, na, pb, nb);
+  const double g22 = metric_.squaredLength(pa, na, pc, nc);
+  const double g33 = metric_.squaredLength(pa, na, pd, nd);
+  const double g12 = metric_.dot(pa, na, pb, nb, pc, nc);
+  const double g13 = metric_.dot(pa, na, pb, nb, pd, nd);
+  const double g23 = metric_.dot(pa, na, pc, nc, pd, nd);
+  const double gram =
+      g11 * (g22 * g33 - g23 * g23) - g12 * (g12 * g33 - g23 * g13) + g13 * (g12 * g23 - g22 * g13);
+  return gram <= kFlatTolerance * g11 * g22 * g33;
 }
 
 double PatchRemesher::length(Index a, Index b) const {

@@ -41,6 +41,8 @@ class PatchRemesher {
   double minAngle(Index a, Index b, Index c) const;
   double minAngleCosine(Index a, Index b, Index c) const;  // for comparisons
   double length(Index a, Index b) const;
+  // The four lifted points lie in one plane of R^6 (up to rounding).
+  bool isFlatQuad(Index a, Index b, Index c, Index d) const;
   double faceMinAngle(Index f) const;
 
  private:
@@ -72,10 +74,11 @@ class PatchRemesher {
   RemeshOptions options_;
   Metric6D metric_;
   double cosInversion_;
-  double longLength_;   // 1.5 L: SAMPLING splits beyond it
-  double shortLength_;  // L / 2: OPTIMIZING collapses below it
-  double minAngle_;     // theta_min (radians)
-  double maxAngle_;     // theta_max = 180 deg - 2 theta_min
+  double longLength_;       // 1.5 L: SAMPLING splits beyond it
+  double shortLength_;      // L / 2: OPTIMIZING collapses below it
+  double minAngle_;         // theta_min (radians)
+  double cosHalfMinAngle_;  // cos(theta_min / 2): below theta_min / 2 a triangle is bad
+  double maxAngle_;         // theta_max = 180 deg - 2 theta_min
 
   // FLIPEDGES' two stacks S and S1, as vertex pairs (half-edge slots are reused
   // by flips, vertex pairs stay meaningful).

@@ -220,8 +220,7 @@ TEST_CASE("flip delaunay: the checker and the bad start") {
 // start of random points with the boundary locked by construction; every edge longer
 // than 1.5 L is split at its midpoint and followed by FLIPEDGES on the link edges of
 // the new vertex. The result must still be Delaunay.
-TEST_CASE("flip delaunay: SAMPLING's insertions with FLIPEDGES keep a planar mesh Delaunay" *
-          doctest::may_fail()) {
+TEST_CASE("flip delaunay: SAMPLING's insertions with FLIPEDGES keep a planar mesh Delaunay") {
   const PlaneSurface plane;
   for (const unsigned seed : {1u, 2u, 3u}) {
     CAPTURE(seed);

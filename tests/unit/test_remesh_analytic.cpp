@@ -136,11 +136,11 @@ TEST_CASE("remesh analytic: f1 from the octahedron at s = 1") {
 }
 
 // The paper's Example 4: f4 at one L (0.5, a 6D length) and s = 0.1, 1, 5, 25.
-TEST_CASE("remesh analytic: f4 at L = 0.5, s = 0.1" * doctest::may_fail()) {
+TEST_CASE("remesh analytic: f4 at L = 0.5, s = 0.1") {
   checkEndToEnd(cachedRun("f4", 0.1, 0, 0.5));
 }
 
-TEST_CASE("remesh analytic: f4 at L = 0.5, s = 1" * doctest::may_fail()) {
+TEST_CASE("remesh analytic: f4 at L = 0.5, s = 1") {
   checkEndToEnd(cachedRun("f4", 1.0, 0, 0.5));
 }
 
