@@ -17,6 +17,7 @@
 #include "cad/CadExtraction.hpp"
 #include "cad/GmshCurve.hpp"
 #include "cad/GmshSession.hpp"
+#include "cad/PatchClearance.hpp"
 #include "cad/PatchStage.hpp"
 #include "cad/Stitcher.hpp"
 #include "cad/TemporaryOutput.hpp"
@@ -152,6 +153,16 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   t = Clock::now();
   CurveTargets targets;
   {
+    std::vector<std::unique_ptr<PatchClearance>> clearances(jobs.size());
+    std::map<int, const PatchClearance*> clearanceByTag;
+    parallelFor(jobs.size(), threads, [&](std::size_t i) {
+      clearances[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] {
+        return std::make_unique<PatchClearance>(jobs[i]->patch(), model, jobs[i]->surface(),
+                                                used.normalWeight());
+      });
+    });
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+      clearanceByTag[jobs[i]->patch().tag] = clearances[i].get();
     std::vector<std::vector<CurveNode>> resampled(model.curves.size());
     parallelFor(model.curves.size(), threads, [&](std::size_t i) {
       const CadCurve& c = model.curves[i];
@@ -162,8 +173,8 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
       std::vector<const CurveSide*> sidePtrs;
       for (int s : c.surfaces)
         if (const auto it = jobByTag.find(s); it != jobByTag.end()) {
-          sides.push_back(
-              std::make_unique<GmshCurveSide>(c.tag, s, it->second->patch().normalSign));
+          sides.push_back(std::make_unique<GmshCurveSide>(c.tag, s, it->second->patch().normalSign,
+                                                          clearanceByTag[s]));
           sidePtrs.push_back(sides.back().get());
         }
       // A free curve (no surface) keeps Gmsh's nodes: no normal to measure with.
@@ -282,6 +293,11 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
                               used.inversionAngleDeg);
     });
     ps.qualityReached = qualityReached(ps.quality, sp.faceValues, used.minAngleDeg);
+    if (!sp.faceValues.empty())
+      ps.goodFraction = static_cast<double>(
+                            std::count_if(sp.faceValues.begin(), sp.faceValues.end(),
+                                          [&](double a) { return a >= 0.5 * used.minAngleDeg; })) /
+                        static_cast<double>(sp.faceValues.size());
   });
   double angleSum = 0.0;
   summary.minAngleDeg = 180.0;

@@ -39,6 +39,7 @@ struct CadPatchSummary {
   int tag = 0;
   QualitySummary quality;  // triangles, smallest / mean 6D angle, inverted faces, lengths
   bool qualityReached = true;
+  double goodFraction = 1.0;  // triangles with smallest 6D angle >= theta_min / 2
   RemeshStats stats;
   long curveNodesKept = 0;  // old chain nodes conformChain could not remove
 };

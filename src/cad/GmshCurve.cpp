@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "cad/PatchClearance.hpp"
+
 namespace remesh6d {
 
 namespace {
@@ -123,8 +125,13 @@ CurvePoint GmshCurve::closestPoint(const Vec3& p, const double* hint) const {
   return evaluate(t);
 }
 
-GmshCurveSide::GmshCurveSide(int curveTag, int surfaceTag, int normalSign)
-    : curve_(curveTag), surface_(surfaceTag), sign_(normalSign) {}
+GmshCurveSide::GmshCurveSide(int curveTag, int surfaceTag, int normalSign,
+                             const PatchClearance* clearance)
+    : curve_(curveTag), surface_(surfaceTag), sign_(normalSign), clearance_(clearance) {}
+
+double GmshCurveSide::clearance(const Vec3& x, const Vec3& n) const {
+  return clearance_ ? clearance_->distance(curve_, x, n) : CurveSide::clearance(x, n);
+}
 
 Vec3 GmshCurveSide::normalAt(const CurvePoint& p) const {
   Buffers& b = buffers();

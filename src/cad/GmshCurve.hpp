@@ -10,6 +10,8 @@
 
 namespace remesh6d {
 
+class PatchClearance;
+
 // True when the surface derivatives [Su, Sv] (6 numbers, Gmsh's layout) are
 // degenerate: a pole or an apex, where getNormal cannot be trusted.
 bool isSingular(const std::vector<double>& d1);
@@ -34,14 +36,18 @@ class GmshCurve : public Curve {
 };
 
 // The normal of patch `surfaceTag` (times its orientation sign) at a curve point,
-// through the curve's uv image on that patch (reparametrizeOnSurface).
+// through the curve's uv image on that patch (reparametrizeOnSurface), and the
+// patch's width across from the curve when `clearance` is given.
 class GmshCurveSide : public CurveSide {
  public:
-  GmshCurveSide(int curveTag, int surfaceTag, int normalSign);
+  GmshCurveSide(int curveTag, int surfaceTag, int normalSign,
+                const PatchClearance* clearance = nullptr);
   Vec3 normalAt(const CurvePoint& p) const override;
+  double clearance(const Vec3& x, const Vec3& n) const override;
 
  private:
   int curve_, surface_, sign_;
+  const PatchClearance* clearance_;
 };
 
 }  // namespace remesh6d

@@ -586,7 +586,6 @@ SurfacePoint GmshSurface::closestPoint(const Vec3& p, const Vec2* hint) const {
   Vec2 uv = start;
   Local e;
   bool ok = newton(p, uv, e);
-  bool fresh = true;  // e is the evaluation at uv
   if (!ok) {
     counters_->newtonFailures.fetch_add(1, std::memory_order_relaxed);
     // Global OCC projection: right point but zero uv (Gmsh 4.8.4), hence the
@@ -633,9 +632,18 @@ SurfacePoint GmshSurface::closestPoint(const Vec3& p, const Vec2* hint) const {
       (inside(mid) ? in : out) = mid;
     }
     uv = wrap(in);
-    fresh = false;
+    SurfacePoint pulled = evaluate(uv);
+    pulled.trimmed = true;
+    return pulled;
   }
-  return fresh ? pointFrom(e) : evaluate(uv);
+  SurfacePoint q = pointFrom(e);
+  // Held on a bound of a non-periodic direction: the unconstrained closest
+  // point is past the face's edge there (crankarm's cone, cut at v = 0:
+  // hundreds of vertices piled on one point of that circle).
+  const bool heldU = !periodicU_ && (uv.x() <= uvMin_.x() || uv.x() >= uvMax_.x());
+  const bool heldV = !periodicV_ && (uv.y() <= uvMin_.y() || uv.y() >= uvMax_.y());
+  q.trimmed = heldU || heldV;
+  return q;
 }
 
 }  // namespace remesh6d

@@ -163,7 +163,13 @@ RemeshStats PatchJob::remesh(const RemeshOptions& options) {
     if (mesh_.vertexAlive(v) && mesh_.vertex(v).tag >= 0 &&
         pointNodes.count(static_cast<std::size_t>(mesh_.vertex(v).tag)))
       mesh_.lockVertex(v);
-  return remeshPatch(mesh_, *surface_, options);
+  // conformChain split the coarse initial boundary edges at the curve nodes:
+  // each split edge left a fan from the opposite vertex (on a thin band, a
+  // fan across a quarter circle, its faces inverted). FLIPEDGES on every edge
+  // first turns the fans into a triangulation of the curve nodes.
+  RemeshStats stats = flipAllEdges(mesh_, *surface_, options);
+  stats += remeshPatch(mesh_, *surface_, options);
+  return stats;
 }
 
 }  // namespace remesh6d

@@ -50,7 +50,7 @@ void printSummary(std::ostream& out, const RunSummary& s) {
     total += t;
   }
   out << " total " << total << " s\n";
-  for (const std::string& d : s.degraded) out << "Warning : " << d << ": below the quality asked\n";
+  for (const std::string& d : s.degraded) out << "Warning : " << d << "\n";
   out.unsetf(std::ios::floatfield);
 }
 
@@ -85,6 +85,15 @@ void writeJsonReport(const std::string& path, const RunSummary& s) {
       << ", \"collapses\": " << s.stats.collapses << ", \"moves\": " << s.stats.moves
       << ", \"flip_guard_hits\": " << s.stats.flipGuardHits
       << ", \"split_guard_hits\": " << s.stats.splitGuardHits << "},\n";
+    const RemeshStats& r = s.stats;
+    f << "  \"refused\": {\"split_inverted\": " << r.splitRefusedInverted
+      << ", \"split_trimmed\": " << r.splitRefusedTrimmed
+      << ", \"collapse_topology\": " << r.collapseRefusedTopology
+      << ", \"collapse_length\": " << r.collapseRefusedLength
+      << ", \"collapse_inverted\": " << r.collapseRefusedInverted
+      << ", \"collapse_fold\": " << r.collapseRefusedFold
+      << ", \"flip_length\": " << r.flipRefusedLength << ", \"flip_deferred\": " << r.flipDeferred
+      << "},\n";
     f << "  \"seconds\": {";
     for (std::size_t i = 0; i < s.phaseSeconds.size(); ++i)
       f << (i ? ", " : "") << "\"" << s.phaseSeconds[i].first << "\": " << s.phaseSeconds[i].second;

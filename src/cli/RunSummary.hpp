@@ -22,7 +22,7 @@ struct RunSummary {
   long initialTriangles = 0;
   std::vector<std::pair<std::string, double>> phaseSeconds;  // in run order
   bool qualityReached = true;
-  std::vector<std::string> degraded;  // patches (or surfaces) below the quality asked
+  std::vector<std::string> degraded;  // one line per patch (or surface) below the quality asked
 };
 
 void printSummary(std::ostream& out, const RunSummary& s);

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 #include <stdexcept>
 
@@ -58,7 +59,7 @@ int runAnalytic(const CommandLine& cl) {
                     {"optimizing", run.stats.optimizingSeconds},
                     {"write", writeSeconds}};
   s.qualityReached = qualityReached(s.quality, angles, run.used.minAngleDeg);
-  if (!s.qualityReached) s.degraded.push_back(cl.surface);
+  if (!s.qualityReached) s.degraded.push_back(cl.surface + ": below the quality asked");
   if (cl.verbosity >= 1) printSummary(std::cout, s);
   if (!cl.report.empty()) writeJsonReport(cl.report, s);
   return s.qualityReached ? kSuccess : kDegraded;
@@ -117,7 +118,14 @@ int runCad(const CommandLine& cl) {
                     {"extract", r.extractSeconds}, {"curves", r.curveSeconds},
                     {"patches", r.patchSeconds},   {"stitch", r.stitchSeconds},
                     {"volume", r.volumeSeconds},   {"write", r.writeSeconds}};
-  for (int tag : r.degraded) s.degraded.push_back("surface " + std::to_string(tag));
+  for (const CadPatchSummary& p : r.patches) {
+    if (p.qualityReached) continue;
+    char why[96];
+    std::snprintf(why, sizeof why, " (%.1f%% of %ld triangles >= %g deg, %ld inverted)",
+                  100.0 * p.goodFraction, p.quality.triangles, 0.5 * r.used.minAngleDeg,
+                  p.quality.inverted);
+    s.degraded.push_back("surface " + std::to_string(p.tag) + ": below the quality asked" + why);
+  }
   s.qualityReached = r.degraded.empty();
   if (cl.verbosity >= 1) printSummary(std::cout, s);
   if (!cl.report.empty()) writeJsonReport(cl.report, s);

@@ -14,6 +14,10 @@ struct SurfacePoint {
   Vec3 x = Vec3::Zero();
   Vec3 n = Vec3::UnitZ();
   Vec2 uv = Vec2::Zero();
+  // The closest point lay off a trimmed patch (past a trim curve, in a hole):
+  // x is the last point of the patch on the way from the hint. A vertex put
+  // there would sit on the patch boundary, on top of its curve nodes.
+  bool trimmed = false;
 };
 
 class Surface {

@@ -29,6 +29,16 @@ class CurveMetric {
       l = std::max(l, metric_.length(a.x, na[s], b.x, nb[s]));
     return l;
   }
+  // The local target at a node: L, or twice the narrowest clearance of its
+  // sides. Across a strip of width w, curve edges of length d make triangles
+  // whose smallest angle is about atan(2 w / d): d <= 1.5 * 2 w (the longest
+  // edge the split rule leaves) keeps it above 33 degrees, above theta_min.
+  double target(const CurveNode& node, const Vec3* n, double targetLength) const {
+    double t = targetLength;
+    for (std::size_t s = 0; s < sides_.size(); ++s)
+      t = std::min(t, 2.0 * sides_[s]->clearance(node.x, n[s]));
+    return t;
+  }
   std::size_t numSides() const { return std::max<std::size_t>(1, sides_.size()); }
 
  private:
@@ -41,29 +51,33 @@ class CurveMetric {
 
 std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const CurveSide*>& sides,
                                      std::vector<CurveNode> nodes, const RemeshOptions& options) {
-  const double longLength = 1.5 * options.targetLength;
-  const double shortLength = 0.5 * options.targetLength;
   const CurveMetric metric(curve, sides, options.normalWeight());
   const std::size_t ns = metric.numSides();
-  auto normalsOf = [&](const std::vector<CurveNode>& list) {
-    std::vector<Vec3> n;
-    n.reserve(list.size() * ns);
-    for (const CurveNode& node : list) {
-      metric.normals(node, n);
-      if (sides.empty()) n.push_back(Vec3::Zero());
-    }
-    return n;
+  // Per node: the normal of every side, then the local target length.
+  std::vector<Vec3> normals;
+  std::vector<double> targets;
+  const auto describe = [&](const CurveNode& node, std::vector<Vec3>& n, std::vector<double>& t) {
+    metric.normals(node, n);
+    if (sides.empty()) n.push_back(Vec3::Zero());
+    t.push_back(metric.target(node, &n[n.size() - ns], options.targetLength));
+  };
+  for (const CurveNode& node : nodes) describe(node, normals, targets);
+  // Never below the smallest edge the patches may make: a clearance of zero
+  // (curves touching without sharing a point) would split forever.
+  const auto edgeTarget = [&](double a, double b) {
+    return std::max(std::min(a, b), options.minEdgeLength);
   };
 
-  // Split: every edge longer than 1.5 L at the curve point closest to its midpoint.
-  std::vector<Vec3> normals = normalsOf(nodes);
+  // Split: every edge longer than 1.5 times its target at the curve point
+  // closest to its midpoint.
   for (bool changed = true; changed;) {
     changed = false;
     std::vector<CurveNode> out{nodes.front()};
     std::vector<Vec3> outNormals(normals.begin(), normals.begin() + ns);
+    std::vector<double> outTargets{targets.front()};
     for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
       if (metric.length(nodes[i], &normals[i * ns], nodes[i + 1], &normals[(i + 1) * ns]) >
-          longLength) {
+          1.5 * edgeTarget(targets[i], targets[i + 1])) {
         const double hint = 0.5 * (nodes[i].t + nodes[i + 1].t);
         const CurvePoint p = curve.closestPoint(0.5 * (nodes[i].x + nodes[i + 1].x), &hint);
         // Keep the parameter strictly between its neighbours (a closest point can
@@ -72,17 +86,21 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
         const double hi = std::max(nodes[i].t, nodes[i + 1].t);
         const CurveNode mid =
             p.t > lo && p.t < hi ? CurveNode{p.x, p.t} : CurveNode{curve.evaluate(hint).x, hint};
-        out.push_back(mid);
-        metric.normals(mid, outNormals);
-        if (sides.empty()) outNormals.push_back(Vec3::Zero());
-        changed = true;
+        // Parameters as close as roundoff allows: no midpoint left to add.
+        if (hi - lo > 1e-14 * std::max(1.0, std::abs(hi))) {
+          out.push_back(mid);
+          describe(mid, outNormals, outTargets);
+          changed = true;
+        }
       }
       out.push_back(nodes[i + 1]);
       outNormals.insert(outNormals.end(), normals.begin() + (i + 1) * ns,
                         normals.begin() + (i + 2) * ns);
+      outTargets.push_back(targets[i + 1]);
     }
     nodes.swap(out);
     normals.swap(outNormals);
+    targets.swap(outTargets);
   }
 
   // Merge: drop an interior node next to a short edge when the merged edge is
@@ -93,13 +111,17 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
       const Vec3* nPrev = &normals[(i - 1) * ns];
       const Vec3* nHere = &normals[i * ns];
       const Vec3* nNext = &normals[(i + 1) * ns];
-      const bool shortSide = metric.length(nodes[i - 1], nPrev, nodes[i], nHere) < shortLength ||
-                             metric.length(nodes[i], nHere, nodes[i + 1], nNext) < shortLength;
-      if (!shortSide || metric.length(nodes[i - 1], nPrev, nodes[i + 1], nNext) > longLength)
+      const bool shortSide = metric.length(nodes[i - 1], nPrev, nodes[i], nHere) <
+                                 0.5 * edgeTarget(targets[i - 1], targets[i]) ||
+                             metric.length(nodes[i], nHere, nodes[i + 1], nNext) <
+                                 0.5 * edgeTarget(targets[i], targets[i + 1]);
+      if (!shortSide || metric.length(nodes[i - 1], nPrev, nodes[i + 1], nNext) >
+                            1.5 * edgeTarget(targets[i - 1], targets[i + 1]))
         continue;
       nodes.erase(nodes.begin() + static_cast<std::ptrdiff_t>(i));
       normals.erase(normals.begin() + static_cast<std::ptrdiff_t>(i * ns),
                     normals.begin() + static_cast<std::ptrdiff_t>((i + 1) * ns));
+      targets.erase(targets.begin() + static_cast<std::ptrdiff_t>(i));
       changed = true;
     }
   }

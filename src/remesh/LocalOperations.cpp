@@ -104,6 +104,26 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
     return TriMesh::kInvalid;
   const Vec2 hint = surface_.blendParameters(va.uv, vb.uv, 0.5);
   const SurfacePoint q = surface_.closestPoint(0.5 * (va.x + vb.x), &hint);
+  // A midpoint off the trimmed face would become an interior vertex on its
+  // boundary (cylinder_small_fillet: interior vertices piled onto the fillet's
+  // trim circle, zero-length edges).
+  if (q.trimmed) {
+    ++stats_.splitRefusedTrimmed;
+    return TriMesh::kInvalid;
+  }
+  // The snapped midpoint on top of a vertex of the two faces: a cap (a, b, c)
+  // with c at ab's surface midpoint (left by FLIPEDGES on a thin fillet), or a
+  // projection clamped onto a degenerate bound (a cone's apex at the end of its
+  // parameter range, crankarm). A second vertex there is a zero-length edge.
+  const double tooClose = options_.minEdgeLength * options_.minEdgeLength;
+  for (const Index e : {h, mesh_.opposite(h)}) {
+    if (e == TriMesh::kInvalid) continue;
+    for (const Index corner : {e, TriMesh::next(e), TriMesh::prev(e)})
+      if ((mesh_.position(mesh_.from(corner)) - q.x).squaredNorm() < tooClose) {
+        ++stats_.splitRefusedTrimmed;
+        return TriMesh::kInvalid;
+      }
+  }
   // On a crude mesh the snapped point can turn a new face over; FLIPEDGES would
   // then flip the edge back and the split would repeat forever. Refuse such a
   // split unless the old faces were inverted already; refining the neighbours

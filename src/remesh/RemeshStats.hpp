@@ -14,6 +14,7 @@ struct RemeshStats {
   std::int64_t splitGuardHits = 0;  // SAMPLING runs stopped by the split budget
   // Why operations were refused (diagnostics; each a plain counter).
   std::int64_t splitRefusedInverted = 0;     // a new face of the split would be inverted
+  std::int64_t splitRefusedTrimmed = 0;      // the midpoint is off the face or on a vertex
   std::int64_t collapseRefusedTopology = 0;  // locked vertex or link condition
   std::int64_t collapseRefusedLength = 0;    // a new edge would be longer than allowed
   std::int64_t collapseRefusedInverted = 0;  // a surviving face would be inverted
@@ -31,6 +32,7 @@ struct RemeshStats {
     flipGuardHits += o.flipGuardHits;
     splitGuardHits += o.splitGuardHits;
     splitRefusedInverted += o.splitRefusedInverted;
+    splitRefusedTrimmed += o.splitRefusedTrimmed;
     collapseRefusedTopology += o.collapseRefusedTopology;
     collapseRefusedLength += o.collapseRefusedLength;
     collapseRefusedInverted += o.collapseRefusedInverted;

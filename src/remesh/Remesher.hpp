@@ -1,6 +1,7 @@
 // Public entry points of the patch stage and the curve stage.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "geometry/Surface.hpp"
@@ -31,12 +32,21 @@ class CurveSide {
  public:
   virtual ~CurveSide() = default;
   virtual Vec3 normalAt(const CurvePoint& p) const = 0;
+  // 6D distance from the curve point x (with this side's normal n) across the
+  // patch to its nearest other boundary curve that does not touch this one: the
+  // width of a strip, the gap to a hole. Infinite when there is none.
+  virtual double clearance(const Vec3& /*x*/, const Vec3& /*n*/) const {
+    return std::numeric_limits<double>::infinity();
+  }
 };
 
 // The curve stage: resamples the chain `nodes` (first and last kept: they are
-// corners) into round(6D length / L) edges of equal 6D length, measured on the
-// chain refined (split at the curve point closest to edge midpoints) until its
-// edges are below L / 4; edges still longer than 1.5 L are split. The 6D length of an edge is
+// corners) so that its 6D edge lengths are near the local target, L or the
+// clearance of a side where that is smaller (a patch narrower than L between
+// two curves has good triangles only with edges as short as it is wide): edges
+// longer than 1.5 times the target are split at the curve point closest to
+// their midpoint, then interior nodes next to an edge shorter than half of it
+// are dropped where the merged edge is not long. The 6D length of an edge is
 // the maximum over `sides`, the patches that share the curve (each side has its
 // own normal). Every returned node is exactly on the curve.
 std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const CurveSide*>& sides,

@@ -59,6 +59,15 @@ bool PatchRemesher::smoothVertex(Index v) {
   const Vec3 goal = vv.x + options_.relaxation * (target - vv.x);
   const Vec2 hint = vv.uv;
   const SurfacePoint q = surface_.closestPoint(goal, &hint);
+  // Towards a trim curve the move would end on it, onto a degenerate bound on
+  // a neighbour (see splitEdge).
+  if (q.trimmed) return false;
+  bool onNeighbour = false;
+  mesh_.forEachOutgoing(v, [&](Index h) {
+    onNeighbour = onNeighbour || (mesh_.position(mesh_.to(h)) - q.x).squaredNorm() <
+                                     options_.minEdgeLength * options_.minEdgeLength;
+  });
+  if (onNeighbour) return false;
 
   // The cheap test first: the angles (see the top of the file).
   double after = -1.0, sumAfter = 0.0;

@@ -1,0 +1,96 @@
+#include "cad/PatchClearance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+#include "cad/GmshCurve.hpp"
+
+namespace remesh6d {
+
+namespace {
+
+// Samples per curve: dense enough that a chord of a circle of the strip's own
+// size is within a few percent of the arc (the initial chain, at diagonal / 20,
+// can be a hexagon on a small hole).
+constexpr int kSamples = 64;
+
+double boxDistance(const BoundingBox& b, const Vec3& p) {
+  return (p - p.cwiseMax(b.min).cwiseMin(b.max)).norm();
+}
+
+}  // namespace
+
+PatchClearance::PatchClearance(const CadPatch& patch, const CadModelData& model,
+                               const GmshSurface& surface, double weight)
+    : metric_(weight) {
+  std::unordered_map<std::size_t, Vec2> uvOf;
+  for (const auto& node : patch.nodes) uvOf.emplace(node.id, node.uv);
+  for (const CadCurve& c : model.curves) {
+    if (c.degenerate || c.nodes.size() < 2) continue;
+    if (std::find(patch.curves.begin(), patch.curves.end(), c.tag) == patch.curves.end()) continue;
+    // The patch normal at the initial chain nodes, interpolated in t between them.
+    std::vector<Vec3> chainN;
+    for (std::size_t id : c.nodes) {
+      const auto it = uvOf.find(id);
+      if (it == uvOf.end()) break;
+      chainN.push_back(surface.evaluate(it->second).n);
+    }
+    if (chainN.size() != c.nodes.size()) continue;
+    Polyline line;
+    line.tag = c.tag;
+    line.begin = c.beginPoint;
+    line.end = c.endPoint;
+    const GmshCurve curve(c);
+    const double t0 = c.t.front(), t1 = c.t.back();
+    std::size_t k = 0;
+    for (int i = 0; i <= kSamples; ++i) {
+      const double t = t0 + (t1 - t0) * i / kSamples;
+      while (k + 2 < c.t.size() && c.t[k + 1] < t) ++k;
+      const double span = c.t[k + 1] - c.t[k];
+      const double w = span > 0 ? std::clamp((t - c.t[k]) / span, 0.0, 1.0) : 0.0;
+      Vec3 n = (1 - w) * chainN[k] + w * chainN[k + 1];
+      // A conical point keeps its zero normal; elsewhere the blend is unit.
+      n = n.norm() > 1e-12 ? Vec3(n.normalized()) : Vec3::Zero();
+      line.x.push_back(curve.evaluate(t).x);
+      line.n.push_back(n);
+      line.box.extend(line.x.back());
+    }
+    curves_.push_back(std::move(line));
+  }
+}
+
+const PatchClearance::Polyline* PatchClearance::find(int tag) const {
+  for (const Polyline& p : curves_)
+    if (p.tag == tag) return &p;
+  return nullptr;
+}
+
+double PatchClearance::distance(int curveTag, const Vec3& x, const Vec3& n) const {
+  const Polyline* self = find(curveTag);
+  const auto touches = [&](const Polyline& other) {
+    if (!self) return false;
+    for (int a : {self->begin, self->end})
+      if (a >= 0 && (a == other.begin || a == other.end)) return true;
+    return false;
+  };
+  double best = std::numeric_limits<double>::infinity();
+  for (const Polyline& other : curves_) {
+    if (&other == self || touches(other)) continue;
+    // 6D distances are at least the 3D ones.
+    if (boxDistance(other.box, x) >= best) continue;
+    for (std::size_t i = 0; i + 1 < other.x.size(); ++i) {
+      const Vec3 &a = other.x[i], &b = other.x[i + 1];
+      const Vec3 ab = b - a;
+      const double len2 = ab.squaredNorm();
+      const double tau = len2 > 0 ? std::clamp((x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      Vec3 nq = (1 - tau) * other.n[i] + tau * other.n[i + 1];
+      nq = nq.norm() > 1e-12 ? Vec3(nq.normalized()) : Vec3::Zero();
+      best = std::min(best, metric_.length(x, n, a + tau * ab, nq));
+    }
+  }
+  return best;
+}
+
+}  // namespace remesh6d
