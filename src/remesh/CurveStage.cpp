@@ -62,11 +62,13 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
     t.push_back(metric.target(node, &n[n.size() - ns], options.targetLength));
   };
   for (const CurveNode& node : nodes) describe(node, normals, targets);
-  // Never below the smallest edge the patches may make: a clearance of zero
-  // (curves touching without sharing a point) would split forever.
-  const auto edgeTarget = [&](double a, double b) {
-    return std::max(std::min(a, b), options.minEdgeLength);
-  };
+  // Not below L / 8: a gap much narrower than L between two curves is a
+  // modelling detail (fridge_opened's hinges: curves 0.005 apart against
+  // L = 5.2) and following it costs hundreds of thousands of triangles; like
+  // Gmsh's Mesh.MeshSizeMin, the spacing stops there. Never below the smallest
+  // edge the patches may make either.
+  const double floor = std::max(options.targetLength / 8.0, options.minEdgeLength);
+  const auto edgeTarget = [&](double a, double b) { return std::max(std::min(a, b), floor); };
 
   // Split: every edge longer than 1.5 times its target at the curve point
   // closest to its midpoint.
@@ -128,6 +130,39 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
   return nodes;
 }
 
+namespace {
+
+// A curve node on a concave arc (a hole's rim seen from the face around it)
+// can lie past the apex of the coarse boundary face it splits, and the two new
+// faces fold (as1_tu_203, block.stp: hundreds of inverted faces on planes).
+// Flipping the side of the face that the node lies beyond brings a farther
+// apex, as a point location walk would. Returns the edge to split (same ends).
+TriMesh::Index clearWayForSplit(TriMesh& mesh, TriMesh::Index h, const Vec3& x, Vec3 normal) {
+  const TriMesh::Index a = mesh.from(h), b = mesh.to(h);
+  constexpr int kMaxFlips = 32;
+  for (int flips = 0; flips < kMaxFlips; ++flips) {
+    if (mesh.opposite(h) != TriMesh::kInvalid) return h;  // an inner curve: both sides
+    const TriMesh::Index p = mesh.from(h), r = mesh.to(h);
+    const TriMesh::Index c = mesh.from(TriMesh::prev(h));
+    const Vec3 n = normal.squaredNorm() > 0 ? normal : mesh.faceNormal(TriMesh::face(h));
+    const auto orient = [&](const Vec3& u, const Vec3& v, const Vec3& w) {
+      return (v - u).cross(w - u).dot(n);
+    };
+    const Vec3 &pp = mesh.position(p), &pr = mesh.position(r), &pc = mesh.position(c);
+    TriMesh::Index side = TriMesh::kInvalid;
+    if (orient(pp, x, pc) <= 0)
+      side = TriMesh::prev(h);  // x beyond c -> p
+    else if (orient(x, pr, pc) <= 0)
+      side = TriMesh::next(h);  // x beyond r -> c
+    if (side == TriMesh::kInvalid || !mesh.flip(side)) return h;
+    h = mesh.findHalfedge(a, b);
+    if (h == TriMesh::kInvalid) h = mesh.findHalfedge(b, a);
+  }
+  return h;
+}
+
+}  // namespace
+
 std::vector<TriMesh::Index> conformChain(TriMesh& mesh, const Surface& surface,
                                          const std::vector<TriMesh::Index>& chainIn,
                                          const std::vector<double>& chainTIn,
@@ -149,13 +184,14 @@ std::vector<TriMesh::Index> conformChain(TriMesh& mesh, const Surface& surface,
       const double hi = std::max(chainT[i], chainT[i + 1]);
       if (std::abs(t - chainT[i]) <= tol || std::abs(t - chainT[i + 1]) <= tol) break;
       if (!(t > lo && t < hi)) continue;
-      const TriMesh::Index h = edgeBetween(chain[i], chain[i + 1]);
+      TriMesh::Index h = edgeBetween(chain[i], chain[i + 1]);
       if (h == TriMesh::kInvalid) break;
       const auto& va = mesh.vertex(chain[i]);
       const auto& vb = mesh.vertex(chain[i + 1]);
       const double w = (t - chainT[i]) / (chainT[i + 1] - chainT[i]);
       const Vec2 hint = surface.blendParameters(va.uv, vb.uv, w);
       const SurfacePoint q = surface.closestPoint(target[k].x, &hint);
+      h = clearWayForSplit(mesh, h, target[k].x, q.n);
       const TriMesh::Index v =
           mesh.split(h, TriMesh::makeVertex(target[k].x, q.n, q.uv), /*onFeature=*/true);
       chain.insert(chain.begin() + static_cast<std::ptrdiff_t>(i + 1), v);

@@ -142,6 +142,7 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   }
   const Index v = mesh_.split(h, TriMesh::makeVertex(q.x, q.n, q.uv));
   if (v == TriMesh::kInvalid) return v;
+  setSizeOfSplit(v);
   ++stats_.splits;
   forgetFacesAround(v);
   pushLinkEdges(v);
@@ -168,8 +169,8 @@ double PatchRemesher::collapseQuality(Index h, double maxLength) {
     const Index p = mesh_.to(e), r = mesh_.from(TriMesh::prev(e));
     const Vec3 &pp = mesh_.position(p), &pr = mesh_.position(r);
     const Vec3 &np = mesh_.normal(p), &nr = mesh_.normal(r);
-    if (metric_.length(vb.x, vb.n, pp, np) > maxLength ||
-        metric_.length(vb.x, vb.n, pr, nr) > maxLength) {
+    if (metric_.length(vb.x, vb.n, pp, np) > std::min(maxLength, 1.5 * targetOf(b, p)) ||
+        metric_.length(vb.x, vb.n, pr, nr) > std::min(maxLength, 1.5 * targetOf(b, r))) {
       tooLong = true;
       return;
     }

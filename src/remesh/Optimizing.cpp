@@ -34,7 +34,8 @@ void PatchRemesher::collapseShortEdges() {
   for (Index f = 0; f < mesh_.faceSlots(); ++f) {
     for (int i = 0; i < 3 && mesh_.faceAlive(f); ++i) {
       const Index h = 3 * f + i;
-      if (mesh_.isLockedEdge(h) || length(mesh_.from(h), mesh_.to(h)) >= shortLength_) continue;
+      const Index a = mesh_.from(h), b = mesh_.to(h);
+      if (mesh_.isLockedEdge(h) || length(a, b) >= 0.5 * targetOf(a, b)) continue;
       if (collapseEdge(h, longLength_)) i = -1;  // face f may hold new short edges
     }
   }

@@ -65,6 +65,14 @@ class PatchRemesher {
   void smoothAllVertices();
   bool smoothVertex(Index v);
 
+  // ---- local target lengths (SizeField.cpp) -----------------------------------
+  void initSizes();
+  void setSizeOfSplit(Index v);  // v: a vertex just inserted
+  // The target 6D length of edge a-b: L, or less next to closely sampled curves.
+  double targetOf(Index a, Index b) const {
+    return size_.empty() ? options_.targetLength : 0.5 * (size_[a] + size_[b]);
+  }
+
   void pushEdge(Index a, Index b) { stack_.emplace_back(a, b); }
   void pushLinkEdges(Index v);
   double vertexMinAngle(Index v) const;
@@ -107,6 +115,7 @@ class PatchRemesher {
     if (static_cast<std::size_t>(v) >= dirty_.size()) dirty_.resize(2 * v + 16, 1);
     dirty_[v] = 1;
   }
+  std::vector<double> size_;  // per vertex slot; empty: L everywhere
   RemeshStats stats_;
 };
 

@@ -1,6 +1,7 @@
 // SAMPLING (Fig. 7 of the paper):
 //   while Q is non-empty: pop f; e := the longest edge of f;
-//     if |e|_6d > 1.5 L: split e at the surface point closest to its midpoint; update Q.
+//     if |e|_6d > 1.5 L (the local target, SizeField.cpp): split e at the surface point closest to
+//     its midpoint; update Q.
 // Feature and boundary edges are never split here (the curve stage sampled them):
 // a face whose longest edge is one of them is left as it is.
 //
@@ -17,6 +18,7 @@ constexpr double kSplitBudgetPerTriangle = 20.0;
 }  // namespace
 
 void PatchRemesher::sampling() {
+  initSizes();
   double area = 0.0;
   std::vector<Index> queue, refused;
   queue.reserve(2 * static_cast<std::size_t>(mesh_.faceSlots()));
@@ -39,16 +41,19 @@ void PatchRemesher::sampling() {
     while (head < queue.size()) {
       const Index f = queue[head++];
       if (!mesh_.faceAlive(f)) continue;
+      // The longest edge relative to its target (the longest edge itself where
+      // the target is L everywhere, as in the paper).
       Index longest = 3 * f;
-      double longestLength = 0.0;
+      double longestRatio = 0.0;
       for (int i = 0; i < 3; ++i) {
-        const double l = length(mesh_.corner(f, i), mesh_.corner(f, (i + 1) % 3));
-        if (l > longestLength) {
-          longestLength = l;
+        const Index a = mesh_.corner(f, i), b = mesh_.corner(f, (i + 1) % 3);
+        const double r = length(a, b) / targetOf(a, b);
+        if (r > longestRatio) {
+          longestRatio = r;
           longest = 3 * f + i;
         }
       }
-      if (longestLength <= longLength_ || mesh_.isLockedEdge(longest)) continue;
+      if (longestRatio <= 1.5 || mesh_.isLockedEdge(longest)) continue;
       if (splits == budget) {
         ++stats_.splitGuardHits;
         queue.clear();

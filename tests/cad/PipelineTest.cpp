@@ -187,11 +187,10 @@ TEST_CASE("pipeline: a plate thinner than L gets curve nodes as close as it is t
 }
 
 // The top and bottom of that plate have curve nodes 0.1 apart and L = 0.7
-// inside: the patch stage does not grade sizes from its boundary inwards, and
-// the triangles along the boundary are caps and needles (58% and 61% of them
-// above 15 degrees, measured).
-TEST_CASE("pipeline: a patch with curve nodes much closer than L grades inwards" *
-          doctest::may_fail()) {
+// inside: the patch stage grades the sizes inwards from its boundary
+// (SizeField.cpp). Without it 58% and 61% of their triangles were above 15
+// degrees (measured).
+TEST_CASE("pipeline: a patch with curve nodes much closer than L grades inwards") {
   const fs::path dir = test::scratchDir("thin_plate_faces");
   const std::string input = (dir / "plate.brep").string();
   const std::string output = (dir / "plate.msh").string();

@@ -1,6 +1,7 @@
 # The CAD path of remesh6d on the fast models of cad_inputs/: exit status 0 (1 is
-# accepted, with a warning: a mesh was written but some patch is below the
-# quality asked), the output opens in Gmsh without errors and carries the
+# accepted, with a warning, only for the models listed in `degraded`: a mesh was
+# written but some patch is below the quality asked; docs/results.md says which
+# patch and why), the output opens in Gmsh without errors and carries the
 # "min 6D angle" view, no temporary file is left, and 1 and 2 threads give the
 # same bytes. The big models (block.stp, as1_tu_203.stp, pump_carter.stp,
 # hammer.iges, ...) are left to the benchmark to keep this test fast.
@@ -14,6 +15,9 @@ find_program(GMSH gmsh)
 set(models
   filleted_box.brep cylinder_small_fillet.brep torus.brep bspline_patch.brep
   cube_cylinder.step sphere_rhino.igs cone.brep cyl_seam_loop.brep torus.stp screw.step)
+# Below the quality asked at this size (measured): the small fillet's torus
+# patch (94% of its triangles >= 15 degrees) and screw.step's thread faces.
+set(degraded cylinder_small_fillet.brep screw.step)
 set(failures 0)
 
 foreach(model ${models})
@@ -23,7 +27,8 @@ foreach(model ${models})
       --relative-size 0.05 -v 0
     RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT 300)
   set(problems "")
-  if(rc STREQUAL "1")
+  list(FIND degraded "${model}" known)
+  if(rc STREQUAL "1" AND known GREATER -1)
     message(WARNING "${model}: exit 1 (quality not reached on some patch): ${stderr}")
   elseif(NOT rc STREQUAL "0")
     list(APPEND problems "exit status '${rc}'")
