@@ -146,6 +146,9 @@ AnalyticRunResult remeshAnalytic(const AnalyticModel& model, const AnalyticRunOp
   AnalyticRunResult result;
   result.used = options.remesh;
   result.used.scale = model.surface->boundingBox().meanDimension();
+  // Same floor as the CAD path: no two vertices closer than 1e-5 of the size.
+  if (result.used.minEdgeLength <= 0.0)
+    result.used.minEdgeLength = 1e-5 * model.surface->boundingBox().diagonal();
 
   auto start = std::chrono::steady_clock::now();
   result.mesh = makeInitialMesh(model, options.initial, options.initialResolution);
