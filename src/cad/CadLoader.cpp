@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "cad/GmshSession.hpp"
@@ -90,6 +91,18 @@ void loadCadFile(const std::string& path, const HealingOptions& healing,
     // With AbortOnError = 2 a failed read throws out of Gmsh's file reader with
     // its busy lock still set, and every later open silently reads nothing
     // (Gmsh 4.8.4). So read with errors logged, not thrown, and look at the log.
+    // OpenCASCADE's IGES reader prints its own lines on std::cout ("Total
+    // number of loaded entities"), past Gmsh's verbosity: below -v 3 they go.
+    double verbosity = 0.0;
+    gmsh::option::getNumber("General.Verbosity", verbosity);
+    struct Muted {
+      std::ostringstream sink;
+      std::streambuf* saved;
+      explicit Muted(bool on) : saved(on ? std::cout.rdbuf(sink.rdbuf()) : nullptr) {}
+      ~Muted() {
+        if (saved) std::cout.rdbuf(saved);
+      }
+    } muted(verbosity < 99);
     const std::string error = withErrorsLogged([&] { gmsh::open(path); });
     if (!error.empty()) fail(path, "not a readable " + ext.substr(1) + " file (" + error + ")");
   };
