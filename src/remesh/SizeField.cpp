@@ -28,9 +28,8 @@ void PatchRemesher::initSizes() {
       const Index h = 3 * f + i;
       if (!mesh_.isLockedEdge(h)) continue;
       const Index a = mesh_.from(h), b = mesh_.to(h);
-      // Into a point without a normal (Metric6D) the length is the 3D one: no
-      // measure of the spacing the curve stage chose in 6D (fridge_opened: a
-      // degenerate torus whose collapsed side is a line of such points).
+      // Into a conical point (zero normal, Metric6D) the length is the 3D one,
+      // not the 6D spacing the curve stage chose along the curve.
       if (mesh_.normal(a).squaredNorm() == 0.0 || mesh_.normal(b).squaredNorm() == 0.0) continue;
       const double l = length(a, b);
       if (l >= shortLength_) continue;
