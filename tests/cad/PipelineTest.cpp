@@ -59,6 +59,89 @@ void writeThinPlate(const std::string& path) {
   gmsh::clear();
 }
 
+// A curve of zero length (a pole's or an apex's degenerate edge): no line
+// element can lie on it, for Gmsh's own mesher neither.
+bool degenerateCurve(int tag, double diagonal) {
+  std::vector<double> t0, t1, x;
+  gmsh::model::getParametrizationBounds(1, tag, t0, t1);
+  gmsh::model::getValue(1, tag, {t0[0], 0.5 * (t0[0] + t1[0]), t1[0]}, x);
+  double spread = 0.0;
+  for (int k = 1; k < 3; ++k)
+    spread =
+        std::max(spread, std::hypot(x[3 * k] - x[0], x[3 * k + 1] - x[1], x[3 * k + 2] - x[2]));
+  return spread < 1e-9 * diagonal;
+}
+
+// Every CAD point, curve and surface has mesh, and its nodes lie on it
+// (distance < 1e-7 of the model's diagonal).
+void checkMeshOnEntities(double diagonal) {
+  gmsh::vectorpair entities;
+  gmsh::model::getEntities(entities);
+  for (const auto& [dim, tag] : entities) {
+    if (dim > 2 || (dim == 1 && degenerateCurve(tag, diagonal))) continue;
+    CAPTURE(dim);
+    CAPTURE(tag);
+    std::vector<int> types;
+    std::vector<std::vector<std::size_t>> elements, nodes;
+    gmsh::model::mesh::getElements(types, elements, nodes, dim, tag);
+    CHECK(!types.empty());
+    CHECK(maxDistanceToEntity(dim, tag) < 1e-7 * diagonal);
+  }
+}
+
+// Watertight and consistently oriented: every edge of the solid's boundary in
+// exactly two triangles, once in each direction; no two nodes at one place.
+void checkWatertight(int volume) {
+  CAPTURE(volume);
+  gmsh::vectorpair faces;
+  gmsh::model::getBoundary({{3, volume}}, faces, false, false, false);
+  std::map<std::pair<std::size_t, std::size_t>, int> directed;
+  for (const auto& f : faces) {
+    std::vector<std::size_t> tris, corners;
+    gmsh::model::mesh::getElementsByType(2, tris, corners, std::abs(f.second));
+    // A face listed with a negative tag bounds the volume reversed.
+    for (std::size_t t = 0; t < tris.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t a = corners[3 * t + k], b = corners[3 * t + (k + 1) % 3];
+        ++directed[f.second > 0 ? std::make_pair(a, b) : std::make_pair(b, a)];
+      }
+  }
+  long unmatched = 0;
+  for (const auto& [edge, count] : directed)
+    if (count != 1 || directed.count({edge.second, edge.first}) != 1) ++unmatched;
+  CHECK(unmatched == 0);
+  std::set<std::array<double, 3>> positions;
+  std::vector<std::size_t> ids;
+  std::vector<double> xyz, param;
+  gmsh::model::mesh::getNodes(ids, xyz, param, 3, volume, true, false);
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    positions.insert({xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]});
+  CHECK(positions.size() == ids.size());
+}
+
+// Every CAD curve's line elements form one chain from its first point to its
+// last (a closed curve: a loop).
+void checkCurveChains(double diagonal) {
+  gmsh::vectorpair curves;
+  gmsh::model::getEntities(curves, 1);
+  for (const auto& [dim, tag] : curves) {
+    if (degenerateCurve(tag, diagonal)) continue;
+    CAPTURE(tag);
+    std::vector<std::size_t> lines, ends;
+    gmsh::model::mesh::getElementsByType(1, lines, ends, tag);
+    REQUIRE(!lines.empty());
+    std::map<std::size_t, int> degree;
+    for (std::size_t k = 0; k < ends.size(); ++k) ++degree[ends[k]];
+    long odd = 0, wrong = 0;
+    for (const auto& [node, d] : degree) {
+      odd += d == 1;
+      wrong += d > 2;
+    }
+    CHECK(wrong == 0);
+    CHECK((odd == 0 || odd == 2));
+  }
+}
+
 }  // namespace
 
 TEST_CASE("pipeline: conforming, watertight, on the entities, same bytes on 1 and 2 threads") {
@@ -70,45 +153,8 @@ TEST_CASE("pipeline: conforming, watertight, on the entities, same bytes on 1 an
   CHECK(s1.triangles > 0);
   CHECK(s1.patches.size() == 9);
 
-  // The model still holds the CAD entities with our mesh on them.
-  const double diagonal = s1.box.diagonal();
-  gmsh::vectorpair entities;
-  gmsh::model::getEntities(entities);
-  for (const auto& [dim, tag] : entities) {
-    if (dim > 2) continue;
-    CAPTURE(dim);
-    CAPTURE(tag);
-    std::vector<int> types;
-    std::vector<std::vector<std::size_t>> elements, nodes;
-    gmsh::model::mesh::getElements(types, elements, nodes, dim, tag);
-    CHECK(!types.empty());
-    CHECK(maxDistanceToEntity(dim, tag) < 1e-7 * diagonal);
-  }
-  // Watertight and consistently oriented: every edge of each solid's boundary in
-  // exactly two triangles, once in each direction; no two nodes at one place.
-  for (int volume : {1, 2}) {
-    gmsh::vectorpair faces;
-    gmsh::model::getBoundary({{3, volume}}, faces, false, false, false);
-    std::map<std::pair<std::size_t, std::size_t>, int> directed;
-    std::set<std::array<double, 3>> positions;
-    std::size_t nodeCount = 0;
-    for (const auto& f : faces) {
-      std::vector<std::size_t> tris, corners;
-      gmsh::model::mesh::getElementsByType(2, tris, corners, std::abs(f.second));
-      for (std::size_t t = 0; t < tris.size(); ++t)
-        for (int k = 0; k < 3; ++k) ++directed[{corners[3 * t + k], corners[3 * t + (k + 1) % 3]}];
-    }
-    for (const auto& [edge, count] : directed) {
-      CHECK(count == 1);
-      CHECK(directed.count({edge.second, edge.first}) == 1);
-    }
-    std::vector<std::size_t> ids;
-    std::vector<double> xyz, param;
-    gmsh::model::mesh::getNodes(ids, xyz, param, 3, volume, true, false);
-    for (std::size_t i = 0; i < ids.size(); ++i, ++nodeCount)
-      positions.insert({xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]});
-    CHECK(positions.size() == nodeCount);
-  }
+  checkMeshOnEntities(s1.box.diagonal());
+  for (int volume : {1, 2}) checkWatertight(volume);
 
   const CadRemeshSummary s2 = remeshCadFile(input, two, coarse(0.08, 2));
   CHECK(s2.threads == 2);
@@ -201,5 +247,30 @@ TEST_CASE("pipeline: a patch with curve nodes much closer than L grades inwards"
     CAPTURE(p.tag);
     CAPTURE(p.goodFraction);
     CHECK(p.qualityReached);
+  }
+}
+
+// Issue 3, item 8 on the fast models of cad_inputs (the big ones are in
+// docs/cad_models.md): mesh on every entity, nodes on their entities, curves
+// as chains, closed solids watertight, no inverted triangle.
+TEST_CASE("pipeline: every fast model of cad_inputs, entity by entity") {
+  const fs::path dir = test::scratchDir("pipeline_models");
+  for (const char* model : {"filleted_box.brep", "cylinder_small_fillet.brep", "torus.brep",
+                            "bspline_patch.brep", "cube_cylinder.step", "sphere_rhino.igs",
+                            "cone.brep", "cyl_seam_loop.brep", "torus.stp", "screw.step"}) {
+    const std::string name = model;
+    CAPTURE(name);
+    GmshSession session(0);
+    const std::string out = (dir / (std::string(model) + ".msh")).string();
+    const CadRemeshSummary s =
+        remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/" + model, out, coarse(0.05, 2));
+    long inverted = 0;
+    for (const CadPatchSummary& p : s.patches) inverted += p.quality.inverted;
+    CHECK(inverted == 0);
+    checkMeshOnEntities(s.box.diagonal());
+    checkCurveChains(s.box.diagonal());
+    gmsh::vectorpair volumes;
+    gmsh::model::getEntities(volumes, 3);
+    for (const auto& [dim, tag] : volumes) checkWatertight(tag);
   }
 }
