@@ -209,11 +209,13 @@ TEST_CASE("pipeline: bad options and bad input leave no output") {
   CHECK(fs::is_empty(dir));
 }
 
-TEST_CASE("pipeline: a plate thinner than L gets curve nodes as close as it is thick") {
-  // A 10 x 10 x 0.05 plate at a 6D length of about 0.7: the four sides are
-  // strips 0.05 wide (planes: 6D = 3D). Curve edges of length L along them
-  // leave needles of about 8 degrees; the curve stage's clearance makes them
-  // about 0.1 long.
+// A 10 x 10 x 0.05 plate at a 6D length of about 0.7. The four sides are strips
+// 0.05 wide (planes: 6D = 3D): curve edges of length L along them leave needles
+// of about 8 degrees, and the curve stage's clearance makes them about 0.1 long.
+// The top and bottom then have curve nodes 0.1 apart and L inside: the patch
+// stage grades the sizes inwards (SizeField.cpp); without it 58% and 61% of
+// their triangles were above 15 degrees (measured).
+TEST_CASE("pipeline: a plate thinner than L: close curve nodes on its sides, graded faces") {
   const fs::path dir = test::scratchDir("thin_plate");
   const std::string input = (dir / "plate.brep").string();
   const std::string output = (dir / "plate.msh").string();
@@ -222,31 +224,11 @@ TEST_CASE("pipeline: a plate thinner than L gets curve nodes as close as it is t
   const CadRemeshSummary s = remeshCadFile(input, output, coarse(0.05, 2));
   REQUIRE(s.patches.size() == 6);
   for (const CadPatchSummary& p : s.patches) {
-    double x0, y0, z0, x1, y1, z1;
-    gmsh::model::getBoundingBox(2, p.tag, x0, y0, z0, x1, y1, z1);
-    if (z1 - z0 < 0.01) continue;  // the top and the bottom: next test case
     CAPTURE(p.tag);
+    CAPTURE(p.goodFraction);
     CHECK(p.quality.inverted == 0);
     CHECK(p.qualityReached);
     CHECK(p.quality.minAngleDeg >= 15.0);
-  }
-}
-
-// The top and bottom of that plate have curve nodes 0.1 apart and L = 0.7
-// inside: the patch stage grades the sizes inwards from its boundary
-// (SizeField.cpp). Without it 58% and 61% of their triangles were above 15
-// degrees (measured).
-TEST_CASE("pipeline: a patch with curve nodes much closer than L grades inwards") {
-  const fs::path dir = test::scratchDir("thin_plate_faces");
-  const std::string input = (dir / "plate.brep").string();
-  const std::string output = (dir / "plate.msh").string();
-  GmshSession session(0);
-  writeThinPlate(input);
-  const CadRemeshSummary s = remeshCadFile(input, output, coarse(0.05, 2));
-  for (const CadPatchSummary& p : s.patches) {
-    CAPTURE(p.tag);
-    CAPTURE(p.goodFraction);
-    CHECK(p.qualityReached);
   }
 }
 
