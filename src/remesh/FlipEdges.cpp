@@ -13,6 +13,14 @@
 //
 // One addition to (b): the new edge may not be longer than both 1.5 L and the old
 // edge (see below), except at s = 0 on a flat quad, where the flip is Lawson's.
+//
+// One addition to (a): a face within a few degrees of the threshold counts as
+// inverted when the flip brings the pair's worse normal closer to the surface's.
+// Such a face stands almost across the surface: three points nearly in a row
+// across a bend, which the 6D angles see as a fine triangle (on f3's fronts the
+// split of its long edge would invert a face, so it was refused and edges of
+// 4-18 L stayed: f3 at 128k triangles had a Hausdorff distance of 6.8e-3, 1.0e-4
+// with this rule).
 #include <algorithm>
 
 #include "remesh/PatchRemesher.hpp"
@@ -43,9 +51,14 @@ void PatchRemesher::flipEdges() {
       const Index d = mesh_.from(TriMesh::prev(mesh_.opposite(h)));
 
       const Index f = TriMesh::face(h), g = TriMesh::face(mesh_.opposite(h));
-      const bool conditionA = isFaceInverted(f) || isFaceInverted(g);
+      const double cosF = faceNormalCos(f), cosG = faceNormalCos(g);
+      const double worseBefore = std::min(cosF, cosG);
+      const bool conditionA = worseBefore < cosInversion_;
+      // Nearly inverted: the flip must improve the normals, not the angles (two
+      // criteria, each monotone alone, could undo each other's flips).
+      const bool nearlyInverted = !conditionA && worseBefore < cosNearlyInverted_;
       bool conditionB = false;
-      if (!conditionA) {
+      if (!conditionA && !nearlyInverted) {
         // Compared as cosines: a larger smallest angle is a smaller largest cosine.
         const double before = std::max(minAngleCosine(x, y, c), minAngleCosine(y, x, d));
         const double after = std::max(minAngleCosine(c, d, y), minAngleCosine(d, c, x));
@@ -62,11 +75,17 @@ void PatchRemesher::flipEdges() {
           ++stats_.flipRefusedLength;
         }
       }
-      if (!conditionA && !conditionB) continue;
+      if (!conditionA && !conditionB && !nearlyInverted) continue;
 
       // The flip keeps the face slots: f becomes cdb and g becomes dca.
-      const bool flippable = mesh_.canFlip(h) && !isInverted(c, d, y) && !isInverted(d, c, x);
-      if (!flippable) {
+      const bool topologyValid = mesh_.canFlip(h);
+      const double cosCdy = topologyValid ? normalCos(c, d, y) : -1.0;
+      const double cosDcx = topologyValid ? normalCos(d, c, x) : -1.0;
+      const double worseAfter = std::min(cosCdy, cosDcx);
+      if (nearlyInverted && topologyValid && !(worseAfter > worseBefore)) continue;
+      // (d); a quality flip may not make a nearly inverted face either, which the
+      // rule above would flip back.
+      if (!topologyValid || worseAfter < (conditionB ? cosNearlyInverted_ : cosInversion_)) {
         ++stats_.flipDeferred;
         deferred_.emplace_back(a, b);
         continue;
@@ -79,8 +98,8 @@ void PatchRemesher::flipEdges() {
         return;
       }
       mesh_.flip(h);
-      rememberFace(f, false);
-      rememberFace(g, false);
+      rememberFace(f, cosCdy);
+      rememberFace(g, cosDcx);
       ++flips;
       ++count;
       if (recordTouched_) {

@@ -11,6 +11,9 @@ namespace remesh6d {
 namespace {
 // Flat up to rounding: heights below 1e-6 of the edge lengths.
 constexpr double kFlatTolerance = 1e-12;
+// Within this many degrees of the inversion threshold a face stands almost across
+// the surface (FlipEdges.cpp).
+constexpr double kNearlyInvertedMarginDeg = 3.0;
 }  // namespace
 
 PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const RemeshOptions& options)
@@ -19,37 +22,52 @@ PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const Remesh
       options_(options),
       metric_(options.normalWeight()),
       cosInversion_(std::cos(options.inversionAngleDeg * kDegree)),
+      cosNearlyInverted_(
+          std::cos((options.inversionAngleDeg - kNearlyInvertedMarginDeg) * kDegree)),
       longLength_(1.5 * options.targetLength),
       shortLength_(0.5 * options.targetLength),
       minAngle_(options.minAngleDeg * kDegree),
       cosHalfMinAngle_(std::cos(0.5 * options.minAngleDeg * kDegree)),
       maxAngle_((180.0 - 2.0 * options.minAngleDeg) * kDegree) {}
 
-bool PatchRemesher::isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
-                                 const Vec3& pc, const Vec2& uvc) const {
+double PatchRemesher::normalCos(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
+                                const Vec3& pc, const Vec2& uvc) const {
   const Vec3 n = (pb - pa).cross(pc - pa);
   const double len = n.norm();
-  if (!(len > 0.0)) return true;
+  if (!(len > 0.0)) return -1.0;
   const Vec2 hint =
       surface_.blendParameters(surface_.blendParameters(uva, uvb, 0.5), uvc, 1.0 / 3.0);
   const SurfacePoint q = surface_.closestPoint((pa + pb + pc) / 3.0, &hint);
-  return n.dot(q.n) < cosInversion_ * len;
+  return n.dot(q.n) / len;
 }
 
-bool PatchRemesher::isInverted(Index a, Index b, Index c) const {
+double PatchRemesher::normalCos(Index a, Index b, Index c) const {
   const auto& va = mesh_.vertex(a);
   const auto& vb = mesh_.vertex(b);
   const auto& vc = mesh_.vertex(c);
-  return isInvertedAt(va.x, va.uv, vb.x, vb.uv, vc.x, vc.uv);
+  return normalCos(va.x, va.uv, vb.x, vb.uv, vc.x, vc.uv);
+}
+
+bool PatchRemesher::isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
+                                 const Vec3& pc, const Vec2& uvc) const {
+  return normalCos(pa, uva, pb, uvb, pc, uvc) < cosInversion_;
+}
+
+bool PatchRemesher::isInverted(Index a, Index b, Index c) const {
+  return normalCos(a, b, c) < cosInversion_;
+}
+
+double PatchRemesher::faceNormalCos(Index f) {
+  if (static_cast<std::size_t>(f) < faceNormalCos_.size() && !std::isnan(faceNormalCos_[f]))
+    return faceNormalCos_[f];
+  const auto t = mesh_.faceVertices(f);
+  const double cosine = normalCos(t[0], t[1], t[2]);
+  rememberFace(f, cosine);
+  return cosine;
 }
 
 bool PatchRemesher::isFaceInverted(Index f) {
-  if (static_cast<std::size_t>(f) < faceInverted_.size() && faceInverted_[f] != 0)
-    return faceInverted_[f] == 2;
-  const auto t = mesh_.faceVertices(f);
-  const bool inverted = isInverted(t[0], t[1], t[2]);
-  rememberFace(f, inverted);
-  return inverted;
+  return faceNormalCos(f) < cosInversion_;
 }
 
 double PatchRemesher::minAngleCosine(Index a, Index b, Index c) const {
@@ -193,12 +211,14 @@ bool PatchRemesher::collapseOnto(Index h) {
   // The faces of a that survive, with a replaced by b, must not be inverted.
   ring_.clear();
   mesh_.forEachOutgoing(a, [&](Index e) { ring_.push_back(e); });
-  for (Index e : ring_) {
+  ringCos_.resize(ring_.size());
+  for (const Index& e : ring_) {
     const Index fe = TriMesh::face(e);
     if (fe == f || fe == gf) continue;
     const auto& vp = mesh_.vertex(mesh_.to(e));
     const auto& vr = mesh_.vertex(mesh_.from(TriMesh::prev(e)));
-    if (isInvertedAt(vb.x, vb.uv, vp.x, vp.uv, vr.x, vr.uv)) {
+    ringCos_[&e - ring_.data()] = normalCos(vb.x, vb.uv, vp.x, vp.uv, vr.x, vr.uv);
+    if (ringCos_[&e - ring_.data()] < cosInversion_) {
       ++stats_.collapseRefusedInverted;
       return false;
     }
@@ -208,9 +228,10 @@ bool PatchRemesher::collapseOnto(Index h) {
     return false;
   }
   ++stats_.collapses;
-  // a's surviving faces (now b's) were just found not inverted; b's own are unchanged.
-  for (const Index e : ring_)
-    if (TriMesh::face(e) != f && TriMesh::face(e) != gf) rememberFace(TriMesh::face(e), false);
+  // a's surviving faces (now b's) were just measured; b's own are unchanged.
+  for (std::size_t i = 0; i < ring_.size(); ++i)
+    if (TriMesh::face(ring_[i]) != f && TriMesh::face(ring_[i]) != gf)
+      rememberFace(TriMesh::face(ring_[i]), ringCos_[i]);
   pushLinkEdges(b);
   flipEdges();
   return true;

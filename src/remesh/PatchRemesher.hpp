@@ -5,6 +5,7 @@
 // LocalOperations.cpp.
 #pragma once
 
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -38,6 +39,14 @@ class PatchRemesher {
   bool isFaceInverted(Index f);
   bool isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
                     const Vec3& pc, const Vec2& uvc) const;
+  // Cosine of the angle between the face normal and the surface normal at the
+  // closest point of the centroid (-1 for a degenerate face): below cos(threshold)
+  // the face is inverted.
+  double normalCos(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb, const Vec3& pc,
+                   const Vec2& uvc) const;
+  double normalCos(Index a, Index b, Index c) const;
+  // normalCos of an existing face, cached until the face changes.
+  double faceNormalCos(Index f);
   double minAngle(Index a, Index b, Index c) const;
   double minAngleCosine(Index a, Index b, Index c) const;  // for comparisons
   double length(Index a, Index b) const;
@@ -82,32 +91,36 @@ class PatchRemesher {
   RemeshOptions options_;
   Metric6D metric_;
   double cosInversion_;
-  double longLength_;       // 1.5 L: SAMPLING splits beyond it
-  double shortLength_;      // L / 2: OPTIMIZING collapses below it
-  double minAngle_;         // theta_min (radians)
-  double cosHalfMinAngle_;  // cos(theta_min / 2): below theta_min / 2 a triangle is bad
-  double maxAngle_;         // theta_max = 180 deg - 2 theta_min
+  double cosNearlyInverted_;  // a few degrees inside the inversion threshold
+  double longLength_;         // 1.5 L: SAMPLING splits beyond it
+  double shortLength_;        // L / 2: OPTIMIZING collapses below it
+  double minAngle_;           // theta_min (radians)
+  double cosHalfMinAngle_;    // cos(theta_min / 2): below theta_min / 2 a triangle is bad
+  double maxAngle_;           // theta_max = 180 deg - 2 theta_min
 
   // FLIPEDGES' two stacks S and S1, as vertex pairs (half-edge slots are reused
   // by flips, vertex pairs stay meaningful).
   std::vector<std::pair<Index, Index>> stack_, deferred_;
   std::vector<Index> touchedFaces_;  // faces changed by flips (SAMPLING's "update Q")
   bool recordTouched_ = false;
-  std::vector<Index> ring_;  // scratch: a vertex's outgoing half-edges
+  std::vector<Index> ring_;      // scratch: a vertex's outgoing half-edges
+  std::vector<double> ringCos_;  // scratch: normalCos of the faces of ring_
   // Vertices whose neighbourhood changed since they were last smoothed: smoothing
   // an unchanged neighbourhood again would reject the same move, so it is skipped.
   std::vector<std::uint8_t> dirty_;
-  // Inverted-face test per face slot: 0 unknown, 1 not inverted, 2 inverted.
-  // Flips, splits, collapses and moves forget the faces they change.
-  std::vector<std::uint8_t> faceInverted_;
+  // normalCos per face slot (NaN: unknown). Flips, splits, collapses and moves
+  // forget the faces they change, or remember the value they just computed. A
+  // float suffices: the thresholds are compared with the value as computed.
+  std::vector<float> faceNormalCos_;
   void forgetFace(Index f) {
-    if (static_cast<std::size_t>(f) < faceInverted_.size()) faceInverted_[f] = 0;
+    if (static_cast<std::size_t>(f) < faceNormalCos_.size()) faceNormalCos_[f] = kUnknownCos;
   }
-  void rememberFace(Index f, bool inverted) {
-    if (static_cast<std::size_t>(f) >= faceInverted_.size())
-      faceInverted_.resize(2 * static_cast<std::size_t>(f) + 16, 0);
-    faceInverted_[f] = inverted ? 2 : 1;
+  void rememberFace(Index f, double normalCos) {
+    if (static_cast<std::size_t>(f) >= faceNormalCos_.size())
+      faceNormalCos_.resize(2 * static_cast<std::size_t>(f) + 16, kUnknownCos);
+    faceNormalCos_[f] = static_cast<float>(normalCos);
   }
+  static constexpr float kUnknownCos = std::numeric_limits<float>::quiet_NaN();
   void forgetFacesAround(Index v) {
     mesh_.forEachOutgoing(v, [&](Index h) { forgetFace(TriMesh::face(h)); });
   }

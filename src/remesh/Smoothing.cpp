@@ -96,18 +96,21 @@ bool PatchRemesher::smoothVertex(Index v) {
       return false;
   }
   bool inverted = false;
+  ringCos_.clear();
   mesh_.forEachOutgoing(v, [&](Index h) {
     if (inverted) return;
     const auto& vb = mesh_.vertex(mesh_.to(h));
     const auto& vc = mesh_.vertex(mesh_.from(TriMesh::prev(h)));
-    inverted = isInvertedAt(q.x, q.uv, vb.x, vb.uv, vc.x, vc.uv);
+    ringCos_.push_back(normalCos(q.x, q.uv, vb.x, vb.uv, vc.x, vc.uv));
+    inverted = ringCos_.back() < cosInversion_;
   });
   if (inverted) return false;
 
   mesh_.move(v, q.x, q.n, q.uv);
   ++stats_.moves;
-  // Every face around v was just found not inverted at the new position.
-  mesh_.forEachOutgoing(v, [&](Index h) { rememberFace(TriMesh::face(h), false); });
+  // Every face around v was just measured at the new position (same order).
+  std::size_t i = 0;
+  mesh_.forEachOutgoing(v, [&](Index h) { rememberFace(TriMesh::face(h), ringCos_[i++]); });
   pushLinkEdges(v);
   flipEdges();
   return true;

@@ -15,9 +15,9 @@ find_program(GMSH gmsh)
 set(models
   filleted_box.brep cylinder_small_fillet.brep torus.brep bspline_patch.brep
   cube_cylinder.step sphere_rhino.igs cone.brep cyl_seam_loop.brep torus.stp screw.step)
-# Below the quality asked at this size (measured): the small fillet's torus
-# patch (94% of its triangles >= 15 degrees) and screw.step's thread faces.
-set(degraded cylinder_small_fillet.brep screw.step)
+# Below the quality asked at this size (measured): screw.step's thread faces
+# (surfaces 2 and 3: 96.2% and 94.6% of their triangles >= 15 degrees).
+set(degraded screw.step)
 set(failures 0)
 
 foreach(model ${models})
