@@ -148,9 +148,25 @@ TEST_CASE("remesh analytic: f4 at L = 0.5, s = 5") {
   checkEndToEnd(cachedRun("f4", 5.0, 0, 0.5));
 }
 
-TEST_CASE("remesh analytic: f4 at L = 0.5, s = 25" * doctest::may_fail()) {
+TEST_CASE("remesh analytic: f4 at L = 0.5, s = 25") {
   const CachedRun& run = cachedRun("f4", 25.0, 0, 0.5);
   MESSAGE("f4 s = 25 at L = 0.5: " << run.result.mesh.numFaces() << " triangles in " << run.seconds
                                    << " s");
   checkEndToEnd(run);
+}
+
+// Where f3's two fronts cross (near (0, -0.5)), rows of three points across a bend
+// make faces that stand across the surface with fine 6D angles; their long edges
+// could not be split without inverting a face (docs/method.md, FLIPEDGES). At
+// about 32k triangles that left edges of 9.15 L there.
+TEST_CASE("remesh analytic: f3 at 32k triangles has no long 6D edge at the front crossing") {
+  const CachedRun& run = cachedRun("f3", 1.0, 32000);
+  const TriMesh& mesh = run.result.mesh;
+  const RemeshOptions& used = run.result.used;
+  const QualitySummary q = summarizeQuality(mesh, used.normalWeight(), used.targetLength,
+                                            run.model.surface.get(), used.inversionAngleDeg);
+  MESSAGE("f3 s=1 N=32000: " << q.triangles << " triangles, longest 6D edge " << q.lengthMax
+                             << " L, " << q.inverted << " inverted, in " << run.seconds << " s");
+  CHECK(q.inverted == 0);
+  CHECK(q.lengthMax <= 2.0);
 }
