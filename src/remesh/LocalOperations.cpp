@@ -12,8 +12,11 @@ namespace {
 // Flat up to rounding: heights below 1e-6 of the edge lengths.
 constexpr double kFlatTolerance = 1e-12;
 // Within this many degrees of the inversion threshold a face stands almost across
-// the surface (FlipEdges.cpp).
+// the surface (FlipEdges.cpp); at most half the threshold, so that a face nearly
+// inverted is never an inverted one.
 constexpr double kNearlyInvertedMarginDeg = 3.0;
+// Below the cosine of every threshold, 180 degrees included.
+constexpr double kDegenerateCos = -2.0;
 }  // namespace
 
 PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const RemeshOptions& options)
@@ -23,7 +26,9 @@ PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const Remesh
       metric_(options.normalWeight()),
       cosInversion_(std::cos(options.inversionAngleDeg * kDegree)),
       cosNearlyInverted_(
-          std::cos((options.inversionAngleDeg - kNearlyInvertedMarginDeg) * kDegree)),
+          std::cos((options.inversionAngleDeg -
+                    std::min(kNearlyInvertedMarginDeg, 0.5 * options.inversionAngleDeg)) *
+                   kDegree)),
       longLength_(1.5 * options.targetLength),
       shortLength_(0.5 * options.targetLength),
       minAngle_(options.minAngleDeg * kDegree),
@@ -34,7 +39,7 @@ double PatchRemesher::normalCos(const Vec3& pa, const Vec2& uva, const Vec3& pb,
                                 const Vec3& pc, const Vec2& uvc) const {
   const Vec3 n = (pb - pa).cross(pc - pa);
   const double len = n.norm();
-  if (!(len > 0.0)) return -1.0;
+  if (!(len > 0.0)) return kDegenerateCos;
   const Vec2 hint =
       surface_.blendParameters(surface_.blendParameters(uva, uvb, 0.5), uvc, 1.0 / 3.0);
   const SurfacePoint q = surface_.closestPoint((pa + pb + pc) / 3.0, &hint);
@@ -51,10 +56,6 @@ double PatchRemesher::normalCos(Index a, Index b, Index c) const {
 bool PatchRemesher::isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
                                  const Vec3& pc, const Vec2& uvc) const {
   return normalCos(pa, uva, pb, uvb, pc, uvc) < cosInversion_;
-}
-
-bool PatchRemesher::isInverted(Index a, Index b, Index c) const {
-  return normalCos(a, b, c) < cosInversion_;
 }
 
 double PatchRemesher::faceNormalCos(Index f) {
@@ -107,13 +108,6 @@ double PatchRemesher::faceMinAngle(Index f) const {
   return minAngle(t[0], t[1], t[2]);
 }
 
-double PatchRemesher::vertexMinAngle(Index v) const {
-  double worst = kPi;
-  mesh_.forEachOutgoing(v,
-                        [&](Index h) { worst = std::min(worst, faceMinAngle(TriMesh::face(h))); });
-  return worst;
-}
-
 PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   if (mesh_.isLockedEdge(h)) return TriMesh::kInvalid;
   const auto& va = mesh_.vertex(mesh_.from(h));
@@ -144,16 +138,20 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   }
   // On a crude mesh the snapped point can turn a new face over; FLIPEDGES would
   // then flip the edge back and the split would repeat forever. Refuse such a
-  // split unless the old faces were inverted already; refining the neighbours
-  // first usually makes it possible later.
+  // split; refining the neighbours first usually makes it possible later. An old
+  // face inverted already may be split into inverted faces, but not into worse
+  // ones: splitting inverted faces at will spread them (m6_screw.step's thread,
+  // surface 9: 850 inverted faces at the end, 3 with this rule).
   const Index g = mesh_.opposite(h);
   for (const Index e : {h, g}) {
-    if (e == TriMesh::kInvalid || isFaceInverted(TriMesh::face(e))) continue;
+    if (e == TriMesh::kInvalid) continue;
+    const double before = faceNormalCos(TriMesh::face(e));
     const auto& p = mesh_.vertex(mesh_.from(e));
     const auto& r = mesh_.vertex(mesh_.to(e));
     const auto& c = mesh_.vertex(mesh_.from(TriMesh::prev(e)));
-    if (isInvertedAt(p.x, p.uv, q.x, q.uv, c.x, c.uv) ||
-        isInvertedAt(q.x, q.uv, r.x, r.uv, c.x, c.uv)) {
+    const double after = std::min(normalCos(p.x, p.uv, q.x, q.uv, c.x, c.uv),
+                                  normalCos(q.x, q.uv, r.x, r.uv, c.x, c.uv));
+    if (after < cosInversion_ && after < std::min(before, cosInversion_)) {
       ++stats_.splitRefusedInverted;
       return TriMesh::kInvalid;
     }
@@ -212,13 +210,14 @@ bool PatchRemesher::collapseOnto(Index h) {
   ring_.clear();
   mesh_.forEachOutgoing(a, [&](Index e) { ring_.push_back(e); });
   ringCos_.resize(ring_.size());
-  for (const Index& e : ring_) {
+  for (std::size_t i = 0; i < ring_.size(); ++i) {
+    const Index e = ring_[i];
     const Index fe = TriMesh::face(e);
     if (fe == f || fe == gf) continue;
     const auto& vp = mesh_.vertex(mesh_.to(e));
     const auto& vr = mesh_.vertex(mesh_.from(TriMesh::prev(e)));
-    ringCos_[&e - ring_.data()] = normalCos(vb.x, vb.uv, vp.x, vp.uv, vr.x, vr.uv);
-    if (ringCos_[&e - ring_.data()] < cosInversion_) {
+    ringCos_[i] = normalCos(vb.x, vb.uv, vp.x, vp.uv, vr.x, vr.uv);
+    if (ringCos_[i] < cosInversion_) {
       ++stats_.collapseRefusedInverted;
       return false;
     }

@@ -33,15 +33,14 @@ class PatchRemesher {
 
   // ---- quality and geometry predicates (LocalOperations.cpp) -----------------
   // Section 4.1: the face normal and the surface normal at the closest point of
-  // the centroid are more than the threshold apart (degenerate faces count too).
-  bool isInverted(Index a, Index b, Index c) const;
-  // isInverted for an existing face, cached until the face changes.
+  // the centroid are more than the threshold apart (degenerate faces count too);
+  // cached until the face changes.
   bool isFaceInverted(Index f);
   bool isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
                     const Vec3& pc, const Vec2& uvc) const;
   // Cosine of the angle between the face normal and the surface normal at the
-  // closest point of the centroid (-1 for a degenerate face): below cos(threshold)
-  // the face is inverted.
+  // closest point of the centroid (kDegenerateCos for a degenerate face): below
+  // cos(threshold) the face is inverted.
   double normalCos(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb, const Vec3& pc,
                    const Vec2& uvc) const;
   double normalCos(Index a, Index b, Index c) const;
@@ -84,7 +83,6 @@ class PatchRemesher {
 
   void pushEdge(Index a, Index b) { stack_.emplace_back(a, b); }
   void pushLinkEdges(Index v);
-  double vertexMinAngle(Index v) const;
 
   TriMesh& mesh_;
   const Surface& surface_;
@@ -110,17 +108,18 @@ class PatchRemesher {
   std::vector<std::uint8_t> dirty_;
   // normalCos per face slot (NaN: unknown). Flips, splits, collapses and moves
   // forget the faces they change, or remember the value they just computed. A
-  // float suffices: the thresholds are compared with the value as computed.
-  std::vector<float> faceNormalCos_;
+  // double, as computed: FLIPEDGES compares cached values with fresh ones, and a
+  // rounded copy could make two configurations each look better than the other.
+  std::vector<double> faceNormalCos_;
   void forgetFace(Index f) {
     if (static_cast<std::size_t>(f) < faceNormalCos_.size()) faceNormalCos_[f] = kUnknownCos;
   }
   void rememberFace(Index f, double normalCos) {
     if (static_cast<std::size_t>(f) >= faceNormalCos_.size())
       faceNormalCos_.resize(2 * static_cast<std::size_t>(f) + 16, kUnknownCos);
-    faceNormalCos_[f] = static_cast<float>(normalCos);
+    faceNormalCos_[f] = normalCos;
   }
-  static constexpr float kUnknownCos = std::numeric_limits<float>::quiet_NaN();
+  static constexpr double kUnknownCos = std::numeric_limits<double>::quiet_NaN();
   void forgetFacesAround(Index v) {
     mesh_.forEachOutgoing(v, [&](Index h) { forgetFace(TriMesh::face(h)); });
   }

@@ -3,7 +3,7 @@
 //     if |e|_6d > 1.5 L (the local target, SizeField.cpp): split e at the surface point closest to
 //     its midpoint; update Q.
 // Feature and boundary edges are never split here (the curve stage sampled them):
-// a face whose longest edge is one of them is left as it is.
+// e is the longest of the face's other edges.
 //
 // A split may be refused (it would invert a face of a crude mesh); such faces are
 // retried once the queue is empty, as long as the previous round split something,
@@ -42,10 +42,13 @@ void PatchRemesher::sampling() {
       const Index f = queue[head++];
       if (!mesh_.faceAlive(f)) continue;
       // The longest edge relative to its target (the longest edge itself where
-      // the target is L everywhere, as in the paper).
+      // the target is L everywhere, as in the paper), among those SAMPLING may
+      // split: in a strip between two sampled curves a long interior edge may have
+      // a longer locked edge in both of its faces.
       Index longest = 3 * f;
       double longestRatio = 0.0;
       for (int i = 0; i < 3; ++i) {
+        if (mesh_.isLockedEdge(3 * f + i)) continue;
         const Index a = mesh_.corner(f, i), b = mesh_.corner(f, (i + 1) % 3);
         const double r = length(a, b) / targetOf(a, b);
         if (r > longestRatio) {
@@ -53,7 +56,7 @@ void PatchRemesher::sampling() {
           longest = 3 * f + i;
         }
       }
-      if (longestRatio <= 1.5 || mesh_.isLockedEdge(longest)) continue;
+      if (longestRatio <= 1.5) continue;
       if (splits == budget) {
         ++stats_.splitGuardHits;
         queue.clear();
