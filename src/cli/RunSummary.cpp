@@ -54,10 +54,9 @@ void printSummary(std::ostream& out, const RunSummary& s) {
   out.unsetf(std::ios::floatfield);
 }
 
-void writeJsonReport(const std::string& path, const RunSummary& s) {
-  const std::string tmp = path + ".tmp";
+void writeJsonReport(const std::string& file, const std::string& path, const RunSummary& s) {
   {
-    std::ofstream f(tmp);
+    std::ofstream f(file);
     if (!f) throw std::runtime_error(path + ": cannot write the report");
     const QualitySummary& q = s.quality;
     f << std::setprecision(10);
@@ -99,10 +98,6 @@ void writeJsonReport(const std::string& path, const RunSummary& s) {
       f << (i ? ", " : "") << "\"" << s.phaseSeconds[i].first << "\": " << s.phaseSeconds[i].second;
     f << "},\n  \"quality_reached\": " << (s.qualityReached ? "true" : "false") << "\n}\n";
     if (!f) throw std::runtime_error(path + ": cannot write the report");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot write the report");
   }
 }
 

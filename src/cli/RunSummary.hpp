@@ -26,7 +26,7 @@ struct RunSummary {
 };
 
 void printSummary(std::ostream& out, const RunSummary& s);
-// Writes the JSON report to `path` (temporary file + rename). Throws on failure.
-void writeJsonReport(const std::string& path, const RunSummary& s);
+// Writes the report into `file` (a temporary; errors name `path`, the report).
+void writeJsonReport(const std::string& file, const std::string& path, const RunSummary& s);
 
 }  // namespace remesh6d

@@ -5,11 +5,13 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include "cad/CadRemesher.hpp"
 #include "cad/GmshSession.hpp"
 #include "cad/MshWriter.hpp"
+#include "cad/TemporaryOutput.hpp"
 #include "cli/CommandLine.hpp"
 #include "cli/RunSummary.hpp"
 #include "geometry/analytic/AnalyticModel.hpp"
@@ -24,8 +26,24 @@ constexpr int kSuccess = 0;
 constexpr int kDegraded = 1;
 constexpr int kFailure = 2;
 
+// The report goes to a temporary file next to it, made before any work so that a
+// missing folder fails at once (one line, no mesh written), renamed at the end.
+void openReport(std::optional<TemporaryOutput>& report, const CommandLine& cl) {
+  if (!cl.report.empty()) report.emplace(cl.report);
+}
+
+void commitReport(std::optional<TemporaryOutput>& report, const CommandLine& cl,
+                  const RunSummary& s) {
+  if (!report) return;
+  writeJsonReport(report->path(), cl.report, s);
+  report->commit();
+}
+
 int runAnalytic(const CommandLine& cl) {
   const AnalyticModel model = makeAnalyticModel(cl.surface);
+  TemporaryOutput{cl.output};  // the output's folder is checked before the work
+  std::optional<TemporaryOutput> report;
+  openReport(report, cl);
   AnalyticRunOptions options;
   options.remesh = cl.remesh;
   options.initial = cl.initial;
@@ -61,11 +79,13 @@ int runAnalytic(const CommandLine& cl) {
   s.qualityReached = qualityReached(s.quality, angles, run.used.minAngleDeg);
   if (!s.qualityReached) s.degraded.push_back(cl.surface + ": below the quality asked");
   if (cl.verbosity >= 1) printSummary(std::cout, s);
-  if (!cl.report.empty()) writeJsonReport(cl.report, s);
+  commitReport(report, cl, s);
   return s.qualityReached ? kSuccess : kDegraded;
 }
 
 int runCad(const CommandLine& cl) {
+  std::optional<TemporaryOutput> report;
+  openReport(report, cl);
   CadRemeshOptions options;
   options.remesh = cl.remesh;
   options.remesh.targetLength = cl.size;
@@ -128,7 +148,7 @@ int runCad(const CommandLine& cl) {
   }
   s.qualityReached = r.degraded.empty();
   if (cl.verbosity >= 1) printSummary(std::cout, s);
-  if (!cl.report.empty()) writeJsonReport(cl.report, s);
+  commitReport(report, cl, s);
   return s.qualityReached ? kSuccess : kDegraded;
 }
 
@@ -146,6 +166,9 @@ int main(int argc, char** argv) {
     return runCad(cl);
   } catch (const std::exception& e) {
     std::cerr << "Error   : " << e.what() << "\n";
+    return kFailure;
+  } catch (const std::string& e) {  // what the Gmsh API throws
+    std::cerr << "Error   : Gmsh: " << e << "\n";
     return kFailure;
   }
 }

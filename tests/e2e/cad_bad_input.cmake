@@ -69,6 +69,11 @@ expect_failure(unknown_option "--frobnicate" "${good}" --frobnicate)
 # The output folder does not exist: fail before any work, naming the output
 # (this -o comes after the default one, so it wins).
 expect_failure(missing_folder "${WORK_DIR}/nowhere" "${good}" -o "${WORK_DIR}/nowhere/out.msh")
+# The report's folder does not exist: fail before any work, and write no mesh.
+expect_failure(missing_report_folder "${WORK_DIR}/nowhere" "${good}" --report
+  "${WORK_DIR}/nowhere/report.json")
+expect_failure(analytic_missing_report_folder "${WORK_DIR}/nowhere" --surface f2 --report
+  "${WORK_DIR}/nowhere/report.json")
 
 if(failures GREATER 0)
   message(FATAL_ERROR "${failures} bad-input case(s) misbehaved")
