@@ -74,7 +74,9 @@ void sampleBorderCurves(TriMesh& mesh, const AnalyticModel& model, const RemeshO
     std::vector<double> chainT;
     std::vector<CurveNode> nodes;
     for (TriMesh::Index c : chain) {
-      const double t = curve.closestPoint(mesh.position(c), nullptr).t;
+      // The chain runs along the curve: the previous node's t is the hint.
+      const double t =
+          curve.closestPoint(mesh.position(c), chainT.empty() ? nullptr : &chainT.back()).t;
       chainT.push_back(t);
       nodes.push_back({mesh.position(c), t});
     }

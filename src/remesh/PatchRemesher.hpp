@@ -58,8 +58,9 @@ class PatchRemesher {
   // Splits edge h at the surface point closest to its midpoint, then FLIPEDGES on
   // the link edges of the new vertex. Returns the new vertex or kInvalid.
   Index splitEdge(Index h);
-  // Collapses edge a-b by removing `remove` onto its other end when no face would
-  // invert and no edge at the kept vertex would exceed maxLength; FLIPEDGES after.
+  // Collapses edge h by removing one end onto the other (from(h) first, as
+  // Section 4.3 tries the endpoints) when no face would invert and no edge at the
+  // kept vertex would exceed maxLength; FLIPEDGES after.
   bool collapseEdge(Index h, double maxLength);
   // The smallest 6D angle of the faces left by removing from(h) onto to(h), or -1
   // when topology or the length bound forbids it (cheap: no surface queries).

@@ -139,6 +139,25 @@ void checkCurveChains(double diagonal) {
     }
     CHECK(wrong == 0);
     CHECK((odd == 0 || odd == 2));
+    // One piece: every line is reached from the first one through shared nodes.
+    std::map<std::size_t, std::vector<std::size_t>> linesAt;
+    for (std::size_t k = 0; k < ends.size(); ++k) linesAt[ends[k]].push_back(k / 2);
+    std::vector<char> reached(ends.size() / 2, 0);
+    std::vector<std::size_t> stack{0};
+    reached[0] = 1;
+    std::size_t count = 1;
+    while (!stack.empty()) {
+      const std::size_t line = stack.back();
+      stack.pop_back();
+      for (const std::size_t node : {ends[2 * line], ends[2 * line + 1]})
+        for (const std::size_t next : linesAt[node])
+          if (!reached[next]) {
+            reached[next] = 1;
+            ++count;
+            stack.push_back(next);
+          }
+    }
+    CHECK(count == reached.size());
   }
 }
 

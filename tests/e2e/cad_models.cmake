@@ -11,6 +11,9 @@ cmake_minimum_required(VERSION 3.18)
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 find_program(GMSH gmsh)
+if(NOT GMSH)  # the Debian package gmsh (scripts/install-deps.sh): opening the output is a check
+  message(FATAL_ERROR "the gmsh program is not installed: cannot check that Gmsh opens the output")
+endif()
 
 set(models
   filleted_box.brep cylinder_small_fillet.brep torus.brep bspline_patch.brep
@@ -44,12 +47,10 @@ foreach(model ${models})
     if(NOT view)
       list(APPEND problems "no \"min 6D angle\" view")
     endif()
-    if(GMSH)
-      execute_process(COMMAND "${GMSH}" "${out}" -check RESULT_VARIABLE grc
-        OUTPUT_VARIABLE gout ERROR_VARIABLE gerr TIMEOUT 120)
-      if(NOT grc EQUAL 0 OR gerr MATCHES "Error")
-        list(APPEND problems "gmsh -check: ${gerr}")
-      endif()
+    execute_process(COMMAND "${GMSH}" "${out}" -check RESULT_VARIABLE grc
+      OUTPUT_VARIABLE gout ERROR_VARIABLE gerr TIMEOUT 120)
+    if(NOT grc EQUAL 0 OR gerr MATCHES "Error")
+      list(APPEND problems "gmsh -check: ${gerr}")
     endif()
   endif()
   file(GLOB partial "${WORK_DIR}/.*part*")
