@@ -36,8 +36,6 @@ bool isSingular(const std::vector<double>& d1) {
   return !(su.cross(sv).norm() > 1e-8 * scale) || !(scale > 0);
 }
 
-namespace {}  // namespace
-
 GmshCurve::GmshCurve(const CadCurve& curve) : tag_(curve.tag), chainT_(curve.t), chainX_(curve.x) {
   std::vector<double> tmin, tmax;
   gmsh::model::getParametrizationBounds(1, tag_, tmin, tmax);
@@ -158,7 +156,9 @@ Vec3 GmshCurveSide::normalAt(const CurvePoint& p) const {
   const double mid = 0.5 * (tmin[0] + tmax[0]);
   for (double eps : {1e-7, 1e-5, 1e-3, 1e-1})
     if (normalAtT(p.t + eps * (mid - p.t), n)) return sign_ * n.normalized();
-  return Vec3::UnitZ();
+  // No normal near p either: a conical point (Metric6D lifts it along each edge
+  // with the other end's normal).
+  return Vec3::Zero();
 }
 
 }  // namespace remesh6d

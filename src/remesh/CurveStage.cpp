@@ -88,8 +88,11 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
         const double hi = std::max(nodes[i].t, nodes[i + 1].t);
         const CurveNode mid =
             p.t > lo && p.t < hi ? CurveNode{p.x, p.t} : CurveNode{curve.evaluate(hint).x, hint};
-        // Parameters as close as roundoff allows: no midpoint left to add.
-        if (hi - lo > 1e-14 * std::max(1.0, std::abs(hi))) {
+        // Parameters as close as roundoff allows: no midpoint left to add. Nor
+        // below the smallest edge the patches may make: where the normal jumps
+        // the 6D length never falls below the jump.
+        if (hi - lo > 1e-14 * std::max(1.0, std::abs(hi)) &&
+            (nodes[i + 1].x - nodes[i].x).norm() >= 2.0 * options.minEdgeLength) {
           out.push_back(mid);
           describe(mid, outNormals, outTargets);
           changed = true;
