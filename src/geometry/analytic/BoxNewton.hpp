@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "geometry/Vec.hpp"
 
@@ -14,6 +15,11 @@ struct Jet2 {
   double value = 0.0;
   Vec2 grad = Vec2::Zero();
   Eigen::Matrix2d hess = Eigen::Matrix2d::Zero();
+};
+
+template <class T>
+struct NonDeduced {
+  using type = T;
 };
 
 struct Jet1 {
@@ -27,15 +33,18 @@ struct Jet1 {
 // still a descent step across the saddles and ridges met far from the surface.
 inline Vec2 modifiedNewtonStep(const Eigen::Matrix2d& h, const Vec2& g, bool* convex) {
   const double a = h(0, 0), b = 0.5 * (h(0, 1) + h(1, 0)), c = h(1, 1);
+  // Cramer keeps full accuracy, which the final iterations need. Positive
+  // definiteness by trace and determinant: the eigenvalues (a hypot, slow in libm)
+  // are only needed off the convex case, which is rare near the surface.
+  const double det = a * c - b * b;
+  if (a + c > 0.0 && det > 0.0) {
+    *convex = true;
+    return Vec2(-(c * g[0] - b * g[1]) / det, -(a * g[1] - b * g[0]) / det);
+  }
   const double mean = 0.5 * (a + c);
   const double radius = std::hypot(0.5 * (a - c), b);
   const double lo = mean - radius, hi = mean + radius;
   *convex = lo > 0.0;
-  if (*convex) {
-    // Cramer keeps full accuracy, which the final iterations need.
-    const double det = a * c - b * b;
-    if (det > 0.0) return Vec2(-(c * g[0] - b * g[1]) / det, -(a * g[1] - b * g[0]) / det);
-  }
   Vec2 v1;  // eigenvector of lo
   if (radius == 0.0) {
     v1 = Vec2::UnitX();
@@ -55,11 +64,14 @@ inline Vec2 modifiedNewtonStep(const Eigen::Matrix2d& h, const Vec2& g, bool* co
 // projected path. Tiny convex steps are taken without a line search: there the
 // quadratic convergence is guaranteed and the objective can no longer resolve the
 // decrease. Returns the final point; *out receives its jet.
-template <class F>
-Vec2 minimizeInBox(const F& f, Vec2 x, const Vec2& lo, const Vec2& hi, double maxStep, Jet2* out,
-                   int maxIter = 100) {
+//
+// f may return a type derived from Jet2 carrying more of its evaluation (the
+// surface point, say), so the caller need not evaluate the final point again.
+template <class F, class J = std::invoke_result_t<const F&, const Vec2&>>
+Vec2 minimizeInBox(const F& f, Vec2 x, const Vec2& lo, const Vec2& hi, double maxStep,
+                   typename NonDeduced<J>::type* out, int maxIter = 100) {
   x = x.cwiseMax(lo).cwiseMin(hi);
-  Jet2 j = f(x);
+  J j = f(x);
   const double tinyStep = 1e-7 * (hi - lo).maxCoeff();
   double lastStep = 1e300;
   for (int it = 0; it < maxIter; ++it) {
@@ -84,7 +96,7 @@ Vec2 minimizeInBox(const F& f, Vec2 x, const Vec2& lo, const Vec2& hi, double ma
 
     bool accepted = false;
     Vec2 xt = x;
-    Jet2 jt;
+    J jt;
     if (convex && norm <= tinyStep) {
       xt = (x + d).cwiseMax(lo).cwiseMin(hi);
       jt = f(xt);

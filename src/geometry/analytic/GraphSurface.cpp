@@ -183,30 +183,44 @@ GraphSurface::GraphSurface(std::shared_ptr<const HeightFunction> f) : f_(std::mo
   box_.max = Vec3(1, 1, zmax);
 }
 
-SurfacePoint GraphSurface::evaluate(const Vec2& uv) const {
-  const HeightJet h = f_->jet(uv[0], uv[1]);
+namespace {
+SurfacePoint pointFromJet(const Vec2& uv, const HeightJet& h) {
   SurfacePoint s;
   s.x = Vec3(uv[0], uv[1], h.f);
   s.n = Vec3(-h.fx, -h.fy, 1.0).normalized();
   s.uv = uv;
   return s;
 }
+}  // namespace
+
+SurfacePoint GraphSurface::evaluate(const Vec2& uv) const {
+  return pointFromJet(uv, f_->jet(uv[0], uv[1]));
+}
+
+namespace {
+// The objective's jet with the height jet it came from: the final point and its
+// normal are read from it instead of evaluating f once more.
+struct DistanceJet : detail::Jet2 {
+  HeightJet h;
+};
+}  // namespace
 
 SurfacePoint GraphSurface::localSolve(const Vec3& p, const Vec2& start, double* dist2) const {
   // E(x, y) = |(x, y, f) - p|^2 / 2 with its exact gradient and Hessian.
   const auto objective = [&](const Vec2& w) {
     const HeightJet h = f_->jet(w[0], w[1]);
     const double rx = w[0] - p.x(), ry = w[1] - p.y(), rz = h.f - p.z();
-    detail::Jet2 j;
+    DistanceJet j;
+    j.h = h;
     j.value = 0.5 * (rx * rx + ry * ry + rz * rz);
     j.grad = Vec2(rx + rz * h.fx, ry + rz * h.fy);
     j.hess << 1.0 + h.fx * h.fx + rz * h.fxx, h.fx * h.fy + rz * h.fxy, h.fx * h.fy + rz * h.fxy,
         1.0 + h.fy * h.fy + rz * h.fyy;
     return j;
   };
-  const Vec2 w =
-      detail::minimizeInBox(objective, start, Vec2(-1, -1), Vec2(1, 1), kMaxStep, nullptr);
-  const SurfacePoint s = evaluate(w);
+  DistanceJet last;
+  const Vec2 w = detail::minimizeInBox(objective, start, Vec2(-1, -1), Vec2(1, 1), kMaxStep, &last);
+  const SurfacePoint s = pointFromJet(w, last.h);
   *dist2 = (s.x - p).squaredNorm();
   return s;
 }
