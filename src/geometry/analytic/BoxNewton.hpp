@@ -17,6 +17,8 @@ struct Jet2 {
   Eigen::Matrix2d hess = Eigen::Matrix2d::Zero();
 };
 
+constexpr double kConvergedStep = 1e-15;
+
 template <class T>
 struct NonDeduced {
   using type = T;
@@ -92,6 +94,9 @@ Vec2 minimizeInBox(const F& f, Vec2 x, const Vec2& lo, const Vec2& hi, double ma
     }
     const double norm = d.norm();
     if (!(norm > 0.0)) break;
+    // Near a convex minimum the Newton step is x's error to first order: this one
+    // is at the rounding level, and taking it would cost one more evaluation.
+    if (convex && norm <= kConvergedStep * (1.0 + x.lpNorm<Eigen::Infinity>())) break;
     if (norm > maxStep) d *= maxStep / norm;
 
     bool accepted = false;
