@@ -60,9 +60,12 @@ class Metric6D {
   // ("does this flip or move raise the smallest angle?").
   double minAngleCosine(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb, const Vec3& c,
                         const Vec3& nc) const {
-    const double la = squaredLength(b, nb, c, nc);
-    const double lb = squaredLength(c, nc, a, na);
-    const double lc = squaredLength(a, na, b, nb);
+    return minAngleCosineFromSquares(squaredLength(b, nb, c, nc), squaredLength(c, nc, a, na),
+                                     squaredLength(a, na, b, nb));
+  }
+  // The same from the squared sides opposite a, b and c, for callers that need the
+  // sides anyway.
+  static double minAngleCosineFromSquares(double la, double lb, double lc) {
     if (la <= lb && la <= lc) return cosineFromSquares(la, lb, lc);
     if (lb <= lc) return cosineFromSquares(lb, lc, la);
     return cosineFromSquares(lc, la, lb);
@@ -72,9 +75,12 @@ class Metric6D {
   // identity |u|^2 |v|^2 - (u.v)^2 with u.v by the law of cosines).
   double area(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb, const Vec3& c,
               const Vec3& nc) const {
-    const double uu = squaredLength(a, na, b, nb);
-    const double vv = squaredLength(a, na, c, nc);
-    const double uv = 0.5 * (uu + vv - squaredLength(b, nb, c, nc));
+    return areaFromSquares(squaredLength(a, na, b, nb), squaredLength(a, na, c, nc),
+                           squaredLength(b, nb, c, nc));
+  }
+  // The same from |ab|^2, |ac|^2 and |bc|^2.
+  static double areaFromSquares(double uu, double vv, double ww) {
+    const double uv = 0.5 * (uu + vv - ww);
     return 0.5 * std::sqrt(std::max(0.0, uu * vv - uv * uv));
   }
 

@@ -21,6 +21,9 @@ namespace remesh6d {
 namespace {
 // A move for the sum must gain more than rounding noise (radians).
 constexpr double kGain = 1e-12;
+// Faces around a vertex whose cosines and link sides are kept between the passes
+// of smoothVertex; those of any further faces are computed again.
+constexpr int kRingCache = 32;
 }  // namespace
 
 void PatchRemesher::smoothAllVertices() {
@@ -38,20 +41,33 @@ bool PatchRemesher::smoothVertex(Index v) {
   Vec3 target = Vec3::Zero();
   double weight = 0.0;
   // Smallest angles as cosines: the worst is the largest cosine.
-  double before = -1.0, sumBefore = 0.0;
+  double before = -1.0;
   double shortest = INFINITY, longest = 0.0;  // squared 6D lengths of v's edges
+  // Per face: the smallest angle's cosine, and the squared link side bc, which
+  // the move does not change.
+  double cosBefore[kRingCache], linkSide[kRingCache];
+  int k = 0;
   mesh_.forEachOutgoing(v, [&](Index h) {
     const Index b = mesh_.to(h), c = mesh_.from(TriMesh::prev(h));
-    const Vec3 &pb = mesh_.position(b), &pc = mesh_.position(c);
-    const double area = metric_.area(vv.x, vv.n, pb, mesh_.normal(b), pc, mesh_.normal(c));
+    const Vec3 &pb = mesh_.position(b), &nb = mesh_.normal(b);
+    const Vec3 &pc = mesh_.position(c), &nc = mesh_.normal(c);
+    // Each side once, in the argument order of Metric6D::area and minAngleCosine.
+    const double lvb = metric_.squaredLength(vv.x, vv.n, pb, nb);
+    const double lbc = metric_.squaredLength(pb, nb, pc, nc);
+    const double area =
+        Metric6D::areaFromSquares(lvb, metric_.squaredLength(vv.x, vv.n, pc, nc), lbc);
     target += area * (vv.x + pb + pc) / 3.0;
     weight += area;
-    const double cosine = minAngleCosine(v, b, c);
+    const double cosine =
+        Metric6D::minAngleCosineFromSquares(lbc, metric_.squaredLength(pc, nc, vv.x, vv.n), lvb);
     before = std::max(before, cosine);
-    sumBefore += std::acos(cosine);
-    const double l2 = metric_.squaredLength(vv.x, vv.n, pb, mesh_.normal(b));
-    shortest = std::min(shortest, l2);
-    longest = std::max(longest, l2);
+    if (k < kRingCache) {
+      cosBefore[k] = cosine;
+      linkSide[k] = lbc;
+    }
+    ++k;
+    shortest = std::min(shortest, lvb);
+    longest = std::max(longest, lvb);
   });
   if (!(weight > 0.0)) return false;
   target /= weight;
@@ -70,18 +86,23 @@ bool PatchRemesher::smoothVertex(Index v) {
   if (onNeighbour) return false;
 
   // The cheap test first: the angles (see the top of the file).
-  double after = -1.0, sumAfter = 0.0;
+  double after = -1.0;
   double shortestAfter = INFINITY, longestAfter = 0.0;
+  double cosAfter[kRingCache];
+  k = 0;
   mesh_.forEachOutgoing(v, [&](Index h) {
     const Index b = mesh_.to(h), c = mesh_.from(TriMesh::prev(h));
     const Vec3 &pb = mesh_.position(b), &nb = mesh_.normal(b);
+    const Vec3 &pc = mesh_.position(c), &nc = mesh_.normal(c);
+    const double lqb = metric_.squaredLength(q.x, q.n, pb, nb);
+    const double lbc = k < kRingCache ? linkSide[k] : metric_.squaredLength(pb, nb, pc, nc);
     const double cosine =
-        metric_.minAngleCosine(q.x, q.n, pb, nb, mesh_.position(c), mesh_.normal(c));
+        Metric6D::minAngleCosineFromSquares(lbc, metric_.squaredLength(pc, nc, q.x, q.n), lqb);
     after = std::max(after, cosine);
-    sumAfter += std::acos(cosine);
-    const double l2 = metric_.squaredLength(q.x, q.n, pb, nb);
-    shortestAfter = std::min(shortestAfter, l2);
-    longestAfter = std::max(longestAfter, l2);
+    if (k < kRingCache) cosAfter[k] = cosine;
+    ++k;
+    shortestAfter = std::min(shortestAfter, lqb);
+    longestAfter = std::max(longestAfter, lqb);
   });
   if (before > cosHalfMinAngle_) {
     if (!(after < before)) return false;
@@ -90,10 +111,26 @@ bool PatchRemesher::smoothVertex(Index v) {
     // [L/2, 1.5 L] (or further out), or the sizes SAMPLING and the collapses set
     // drift (without this, f4's flat-region triangles at L = 0.5 were 2.3 times
     // larger at s = 0.1 than at s = 25).
-    if (!(after <= cosHalfMinAngle_ && sumAfter > sumBefore + kGain)) return false;
+    if (!(after <= cosHalfMinAngle_)) return false;
     if (longestAfter > std::max(longest, longLength_ * longLength_) ||
         shortestAfter < std::min(shortest, shortLength_ * shortLength_))
       return false;
+    // The acos last, as only a move passing the tests above needs the sums.
+    double sumBefore = 0.0, sumAfter = 0.0;
+    k = 0;
+    mesh_.forEachOutgoing(v, [&](Index h) {
+      if (k < kRingCache) {
+        sumBefore += std::acos(cosBefore[k]);
+        sumAfter += std::acos(cosAfter[k]);
+      } else {
+        const Index b = mesh_.to(h), c = mesh_.from(TriMesh::prev(h));
+        sumBefore += std::acos(minAngleCosine(v, b, c));
+        sumAfter += std::acos(metric_.minAngleCosine(q.x, q.n, mesh_.position(b), mesh_.normal(b),
+                                                     mesh_.position(c), mesh_.normal(c)));
+      }
+      ++k;
+    });
+    if (!(sumAfter > sumBefore + kGain)) return false;
   }
   bool inverted = false;
   mesh_.forEachOutgoing(v, [&](Index h) {
