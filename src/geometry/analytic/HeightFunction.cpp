@@ -11,12 +11,15 @@ struct TanhJet {
   double t, d1, d2;  // tanh, tanh', tanh''
 };
 
-// From one expm1: exact to rounding on the plateaus (where 1 - tanh^2 would cancel)
-// and near 0 (where exp would).
+// From one exp (half the cost of expm1, which the projections feel): tanh' to
+// rounding also on the plateaus, where 1 - tanh^2 would cancel (and 1 + expm1
+// did: 6e-4 relative at |s| = 15). Near 0, 1 - e loses tanh's relative accuracy
+// but not its absolute one (1.7e-16 at most, against a long double reference),
+// which is all a height next to values of order 1 needs.
 inline TanhJet tanhJet(double s) {
-  const double em = std::expm1(-2.0 * std::abs(s));  // e - 1, e = exp(-2|s|)
-  const double t = -em / (2.0 + em);
-  const double d1 = 4.0 * (1.0 + em) / ((2.0 + em) * (2.0 + em));
+  const double e = std::exp(-2.0 * std::abs(s));
+  const double t = (1.0 - e) / (1.0 + e);
+  const double d1 = 4.0 * e / ((1.0 + e) * (1.0 + e));
   const double ts = std::signbit(s) ? -t : t;
   return {ts, d1, -2.0 * ts * d1};
 }
