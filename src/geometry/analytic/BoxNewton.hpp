@@ -92,17 +92,20 @@ Vec2 minimizeInBox(const F& f, Vec2 x, const Vec2& lo, const Vec2& hi, double ma
     } else {
       break;  // KKT point at a corner
     }
-    const double norm = d.norm();
-    if (!(norm > 0.0)) break;
+    // Squared lengths compared: the square root is on the critical path of every
+    // iteration and only a clamped step needs it.
+    const double norm2 = d.squaredNorm();
+    if (!(norm2 > 0.0)) break;
     // Near a convex minimum the Newton step is x's error to first order: this one
     // is at the rounding level, and taking it would cost one more evaluation.
-    if (convex && norm <= kConvergedStep * (1.0 + x.lpNorm<Eigen::Infinity>())) break;
-    if (norm > maxStep) d *= maxStep / norm;
+    const double converged = kConvergedStep * (1.0 + x.lpNorm<Eigen::Infinity>());
+    if (convex && norm2 <= converged * converged) break;
+    if (norm2 > maxStep * maxStep) d *= maxStep / std::sqrt(norm2);
 
     bool accepted = false;
     Vec2 xt = x;
     J jt;
-    if (convex && norm <= tinyStep) {
+    if (convex && norm2 <= tinyStep * tinyStep) {
       xt = (x + d).cwiseMax(lo).cwiseMin(hi);
       jt = f(xt);
       accepted = true;
