@@ -24,8 +24,7 @@ void TriMesh::build(std::vector<Vertex> vertices,
     v.flags &= static_cast<std::uint8_t>(~kDead);
   }
   const std::size_t nf = triangles.size();
-  corners_.assign(3 * nf, kInvalid);
-  opposite_.assign(3 * nf, kInvalid);
+  he_.assign(3 * nf, HalfedgeSlot{kInvalid, kInvalid});
   edgeLocked_.assign(3 * nf, 0);
   freeFaces_.clear();
   freeVertices_.clear();
@@ -39,7 +38,7 @@ void TriMesh::build(std::vector<Vertex> vertices,
         throw std::invalid_argument("triangle " + std::to_string(f) + " has a bad vertex index");
       if (t[i] == t[(i + 1) % 3])
         throw std::invalid_argument("triangle " + std::to_string(f) + " repeats a vertex");
-      corners_[3 * f + i] = t[i];
+      he_[3 * f + i].corner = t[i];
     }
     for (int i = 0; i < 3; ++i) {
       const Index h = static_cast<Index>(3 * f + i);
@@ -53,7 +52,7 @@ void TriMesh::build(std::vector<Vertex> vertices,
   }
   for (const auto& [key, h] : directed) {
     const auto twin = directed.find(edgeKey(to(h), from(h)));
-    if (twin != directed.end()) opposite_[h] = twin->second;
+    if (twin != directed.end()) he_[h].opposite = twin->second;
   }
   numFaces_ = static_cast<Index>(nf);
   numVertices_ = 0;
@@ -68,7 +67,7 @@ void TriMesh::build(std::vector<Vertex> vertices,
   }
   // A vertex whose faces form two fans is not a manifold vertex.
   std::vector<Index> incident(vertices_.size(), 0);
-  for (Index c : corners_) ++incident[c];
+  for (const HalfedgeSlot& s : he_) ++incident[s.corner];
   for (Index v = 0; v < vertexSlots(); ++v) {
     if (!vertexAlive(v)) continue;
     Index fan = 0;
@@ -80,7 +79,7 @@ void TriMesh::build(std::vector<Vertex> vertices,
 
 void TriMesh::lockEdge(Index h) {
   edgeLocked_[h] = 1;
-  if (opposite_[h] != kInvalid) edgeLocked_[opposite_[h]] = 1;
+  if (he_[h].opposite != kInvalid) edgeLocked_[he_[h].opposite] = 1;
 }
 
 TriMesh::Index TriMesh::findHalfedge(Index a, Index b) const {
@@ -89,7 +88,7 @@ TriMesh::Index TriMesh::findHalfedge(Index a, Index b) const {
   Index h = start;
   do {
     if (to(h) == b) return h;
-    h = opposite_[prev(h)];
+    h = he_[prev(h)].opposite;
   } while (h != kInvalid && h != start);
   return kInvalid;
 }
@@ -101,24 +100,24 @@ TriMesh::Index TriMesh::valence(Index v) const {
 }
 
 Vec3 TriMesh::faceNormal(Index f) const {
-  const Vec3& a = vertices_[corners_[3 * f]].x;
-  const Vec3& b = vertices_[corners_[3 * f + 1]].x;
-  const Vec3& c = vertices_[corners_[3 * f + 2]].x;
+  const Vec3& a = vertices_[he_[3 * f].corner].x;
+  const Vec3& b = vertices_[he_[3 * f + 1].corner].x;
+  const Vec3& c = vertices_[he_[3 * f + 2].corner].x;
   const Vec3 n = (b - a).cross(c - a);
   const double len = n.norm();
   return len > 0.0 ? Vec3(n / len) : Vec3::Zero();
 }
 
 Vec3 TriMesh::centroid(Index f) const {
-  return (vertices_[corners_[3 * f]].x + vertices_[corners_[3 * f + 1]].x +
-          vertices_[corners_[3 * f + 2]].x) /
+  return (vertices_[he_[3 * f].corner].x + vertices_[he_[3 * f + 1].corner].x +
+          vertices_[he_[3 * f + 2].corner].x) /
          3.0;
 }
 
 void TriMesh::setCorners(Index f, Index a, Index b, Index c) {
-  corners_[3 * f] = a;
-  corners_[3 * f + 1] = b;
-  corners_[3 * f + 2] = c;
+  he_[3 * f].corner = a;
+  he_[3 * f + 1].corner = b;
+  he_[3 * f + 2].corner = c;
 }
 
 TriMesh::Index TriMesh::newFace(Index a, Index b, Index c) {
@@ -128,13 +127,12 @@ TriMesh::Index TriMesh::newFace(Index a, Index b, Index c) {
     freeFaces_.pop_back();
   } else {
     f = faceSlots();
-    corners_.resize(corners_.size() + 3);
-    opposite_.resize(opposite_.size() + 3);
+    he_.resize(he_.size() + 3, HalfedgeSlot{kInvalid, kInvalid});
     edgeLocked_.resize(edgeLocked_.size() + 3);
   }
   setCorners(f, a, b, c);
   for (int i = 0; i < 3; ++i) {
-    opposite_[3 * f + i] = kInvalid;
+    he_[3 * f + i].opposite = kInvalid;
     edgeLocked_[3 * f + i] = 0;
   }
   ++numFaces_;
@@ -143,8 +141,8 @@ TriMesh::Index TriMesh::newFace(Index a, Index b, Index c) {
 
 void TriMesh::deleteFace(Index f) {
   for (int i = 0; i < 3; ++i) {
-    corners_[3 * f + i] = kInvalid;
-    opposite_[3 * f + i] = kInvalid;
+    he_[3 * f + i].corner = kInvalid;
+    he_[3 * f + i].opposite = kInvalid;
     edgeLocked_[3 * f + i] = 0;
   }
   freeFaces_.push_back(f);
@@ -152,16 +150,16 @@ void TriMesh::deleteFace(Index f) {
 }
 
 void TriMesh::link(Index h, Index g) {
-  if (h != kInvalid) opposite_[h] = g;
-  if (g != kInvalid) opposite_[g] = h;
+  if (h != kInvalid) he_[h].opposite = g;
+  if (g != kInvalid) he_[g].opposite = h;
 }
 
 void TriMesh::fixOutgoing(Index v) {
   // Rotate clockwise until the boundary; an interior vertex comes back to start.
   const Index start = vertices_[v].halfedge;
   Index h = start;
-  while (opposite_[h] != kInvalid) {
-    h = next(opposite_[h]);
+  while (he_[h].opposite != kInvalid) {
+    h = next(he_[h].opposite);
     if (h == start) return;
   }
   vertices_[v].halfedge = h;
@@ -169,30 +167,31 @@ void TriMesh::fixOutgoing(Index v) {
 
 bool TriMesh::canFlip(Index h) const {
   if (isLockedEdge(h)) return false;
-  const Index c = corners_[prev(h)];
-  const Index d = corners_[prev(opposite_[h])];
+  const Index c = he_[prev(h)].corner;
+  const Index d = he_[prev(he_[h].opposite)].corner;
   if (c == d) return false;
   return findHalfedge(c, d) == kInvalid && findHalfedge(d, c) == kInvalid;
 }
 
 bool TriMesh::flip(Index h) {
   if (!canFlip(h)) return false;
-  const Index g = opposite_[h];
+  const Index g = he_[h].opposite;
   const Index h1 = next(h), h2 = prev(h), g1 = next(g), g2 = prev(g);
-  const Index a = from(h), b = to(h), c = corners_[h2], d = corners_[g2];
-  const Index oBC = opposite_[h1], oCA = opposite_[h2], oAD = opposite_[g1], oDB = opposite_[g2];
+  const Index a = from(h), b = to(h), c = he_[h2].corner, d = he_[g2].corner;
+  const Index oBC = he_[h1].opposite, oCA = he_[h2].opposite, oAD = he_[g1].opposite,
+              oDB = he_[g2].opposite;
   const std::uint8_t lBC = edgeLocked_[h1], lCA = edgeLocked_[h2], lAD = edgeLocked_[g1],
                      lDB = edgeLocked_[g2];
   const bool boundary[4] = {isBoundaryVertex(a), isBoundaryVertex(b), isBoundaryVertex(c),
                             isBoundaryVertex(d)};
 
   // h becomes c->d in face (c, d, b); g becomes d->c in face (d, c, a).
-  corners_[h] = c;
-  corners_[h1] = d;
-  corners_[h2] = b;
-  corners_[g] = d;
-  corners_[g1] = c;
-  corners_[g2] = a;
+  he_[h].corner = c;
+  he_[h1].corner = d;
+  he_[h2].corner = b;
+  he_[g].corner = d;
+  he_[g1].corner = c;
+  he_[g2].corner = a;
   link(h1, oDB);
   link(h2, oBC);
   link(g1, oCA);
@@ -214,10 +213,10 @@ bool TriMesh::flip(Index h) {
 
 TriMesh::Index TriMesh::split(Index h, const Vertex& vertex, bool onFeature) {
   if (edgeLocked_[h] && !onFeature) return kInvalid;
-  if (opposite_[h] == kInvalid && !onFeature) return kInvalid;
-  const Index g = opposite_[h];
+  if (he_[h].opposite == kInvalid && !onFeature) return kInvalid;
+  const Index g = he_[h].opposite;
   const Index h1 = next(h), h2 = prev(h);
-  const Index a = from(h), b = to(h), c = corners_[h2];
+  const Index a = from(h), b = to(h), c = he_[h2].corner;
   const bool locked = edgeLocked_[h] || g == kInvalid;
 
   Index v;
@@ -233,9 +232,9 @@ TriMesh::Index TriMesh::split(Index h, const Vertex& vertex, bool onFeature) {
   ++numVertices_;
 
   // Face (a, b, c) becomes (a, v, c) plus a new face (v, b, c).
-  const Index oBC = opposite_[h1];
+  const Index oBC = he_[h1].opposite;
   const std::uint8_t lBC = edgeLocked_[h1];
-  corners_[h1] = v;
+  he_[h1].corner = v;
   edgeLocked_[h1] = 0;
   const Index f2 = newFace(v, b, c);
   link(3 * f2 + 1, oBC);
@@ -247,10 +246,10 @@ TriMesh::Index TriMesh::split(Index h, const Vertex& vertex, bool onFeature) {
   if (g != kInvalid) {
     // Face (b, a, d) becomes (b, v, d) plus a new face (v, a, d).
     const Index g1 = next(g), g2 = prev(g);
-    const Index d = corners_[g2];
-    const Index oAD = opposite_[g1];
+    const Index d = he_[g2].corner;
+    const Index oAD = he_[g1].opposite;
     const std::uint8_t lAD = edgeLocked_[g1];
-    corners_[g1] = v;
+    he_[g1].corner = v;
     edgeLocked_[g1] = 0;
     const Index g3 = newFace(v, a, d);
     link(3 * g3 + 1, oAD);
@@ -262,8 +261,8 @@ TriMesh::Index TriMesh::split(Index h, const Vertex& vertex, bool onFeature) {
     edgeLocked_[h] = edgeLocked_[3 * g3] = edgeLocked_[3 * f2] = edgeLocked_[g] = locked;
     (void)d;
   } else {
-    opposite_[h] = kInvalid;
-    opposite_[3 * f2] = kInvalid;
+    he_[h].opposite = kInvalid;
+    he_[3 * f2].opposite = kInvalid;
     edgeLocked_[h] = edgeLocked_[3 * f2] = 0;  // boundary edges are locked implicitly
   }
   vertices_[v].halfedge = 3 * f2;  // v->b: the boundary one when on the boundary
@@ -273,20 +272,20 @@ TriMesh::Index TriMesh::split(Index h, const Vertex& vertex, bool onFeature) {
 bool TriMesh::canCollapse(Index h) const {
   const Index a = from(h), b = to(h);
   if (isLocked(a)) return false;
-  const Index g = opposite_[h];
+  const Index g = he_[h].opposite;
   const bool boundaryEdge = g == kInvalid;
   if (!boundaryEdge && isBoundaryVertex(a) && isBoundaryVertex(b)) return false;
   // Each face of the edge must keep a neighbour across one of its other edges,
   // or its third vertex would be left dangling.
-  if (opposite_[next(h)] == kInvalid && opposite_[prev(h)] == kInvalid) return false;
-  if (!boundaryEdge && opposite_[next(g)] == kInvalid && opposite_[prev(g)] == kInvalid)
+  if (he_[next(h)].opposite == kInvalid && he_[prev(h)].opposite == kInvalid) return false;
+  if (!boundaryEdge && he_[next(g)].opposite == kInvalid && he_[prev(g)].opposite == kInvalid)
     return false;
   if (!boundaryEdge && numVertices_ <= 4) return false;
 
   // Link condition: the common neighbours of a and b are exactly the third
   // vertices of the edge's faces.
-  const Index c = corners_[prev(h)];
-  const Index d = boundaryEdge ? kInvalid : corners_[prev(g)];
+  const Index c = he_[prev(h)].corner;
+  const Index d = boundaryEdge ? kInvalid : he_[prev(g)].corner;
   bool ok = true;
   forEachNeighbour(a, [&](Index x) {
     if (!ok || x == b || x == c || x == d) return;
@@ -299,7 +298,7 @@ TriMesh::Index TriMesh::collapse(Index h) {
   if (!canCollapse(h)) return kInvalid;
   const Index a = from(h), b = to(h);
   const Index f = face(h);
-  const Index g = opposite_[h];
+  const Index g = he_[h].opposite;
   const Index gf = g == kInvalid ? kInvalid : face(g);
 
   // Fold test on the faces that survive: replacing a by b must not turn them over.
@@ -309,7 +308,7 @@ TriMesh::Index TriMesh::collapse(Index h) {
     const Index fe = face(e);
     if (folds || fe == f || fe == gf) return;
     const Vec3& p1 = vertices_[to(e)].x;
-    const Vec3& p2 = vertices_[corners_[prev(e)]].x;
+    const Vec3& p2 = vertices_[he_[prev(e)].corner].x;
     const Vec3 before = (p1 - vertices_[a].x).cross(p2 - vertices_[a].x);
     const Vec3 after = (p1 - pb).cross(p2 - pb);
     if (after.squaredNorm() <= 1e-30 * before.squaredNorm() || before.dot(after) <= 0.0)
@@ -317,19 +316,19 @@ TriMesh::Index TriMesh::collapse(Index h) {
   });
   if (folds) return kInvalid;
 
-  const Index c = corners_[prev(h)];
-  const Index t1 = opposite_[next(h)], t2 = opposite_[prev(h)];
+  const Index c = he_[prev(h)].corner;
+  const Index t1 = he_[next(h)].opposite, t2 = he_[prev(h)].opposite;
   const bool l1 = edgeLocked_[next(h)] || edgeLocked_[prev(h)];
   Index d = kInvalid, s1 = kInvalid, s2 = kInvalid;
   bool l2 = false;
   if (g != kInvalid) {
-    d = corners_[prev(g)];
-    s1 = opposite_[next(g)];
-    s2 = opposite_[prev(g)];
+    d = he_[prev(g)].corner;
+    s1 = he_[next(g)].opposite;
+    s2 = he_[prev(g)].opposite;
     l2 = edgeLocked_[next(g)] || edgeLocked_[prev(g)];
   }
 
-  forEachOutgoing(a, [&](Index e) { corners_[e] = b; });
+  forEachOutgoing(a, [&](Index e) { he_[e].corner = b; });
   link(t1, t2);
   if (t1 != kInvalid) edgeLocked_[t1] = l1;
   if (t2 != kInvalid) edgeLocked_[t2] = l1;
@@ -369,7 +368,7 @@ std::vector<TriMesh::Index> TriMesh::compact() {
       vertices_[nv++] = vertices_[v];
     }
   vertices_.resize(nv);
-  std::vector<Index> hmap(corners_.size(), kInvalid);
+  std::vector<Index> hmap(he_.size(), kInvalid);
   Index nf = 0;
   for (Index f = 0; f < faceSlots(); ++f)
     if (faceAlive(f)) {
@@ -380,13 +379,12 @@ std::vector<TriMesh::Index> TriMesh::compact() {
     if (!faceAlive(f)) continue;
     for (int i = 0; i < 3; ++i) {
       const Index h = 3 * f + i, nh = hmap[h];
-      corners_[nh] = vmap[corners_[h]];
-      opposite_[nh] = opposite_[h] == kInvalid ? kInvalid : hmap[opposite_[h]];
+      he_[nh].corner = vmap[he_[h].corner];
+      he_[nh].opposite = he_[h].opposite == kInvalid ? kInvalid : hmap[he_[h].opposite];
       edgeLocked_[nh] = edgeLocked_[h];
     }
   }
-  corners_.resize(3 * nf);
-  opposite_.resize(3 * nf);
+  he_.resize(3 * nf);
   edgeLocked_.resize(3 * nf);
   for (Vertex& v : vertices_) v.halfedge = hmap[v.halfedge];
   freeFaces_.clear();
@@ -403,17 +401,17 @@ std::string TriMesh::validate() const {
     ++faces;
     for (int i = 0; i < 3; ++i) {
       const Index h = 3 * f + i;
-      const Index v = corners_[h];
+      const Index v = he_[h].corner;
       if (v < 0 || v >= vertexSlots() || !vertexAlive(v))
         return "face " + std::to_string(f) + " uses a dead or bad vertex";
       ++incident[v];
       if (v == to(h)) return "face " + std::to_string(f) + " is degenerate";
       if (!directed.insert(edgeKey(v, to(h))).second)
         return "edge " + std::to_string(v) + "-" + std::to_string(to(h)) + " appears twice";
-      const Index o = opposite_[h];
+      const Index o = he_[h].opposite;
       if (o == kInvalid) continue;
       if (!faceAlive(face(o))) return "half-edge " + std::to_string(h) + " twins a dead face";
-      if (opposite_[o] != h) return "twins of half-edge " + std::to_string(h) + " disagree";
+      if (he_[o].opposite != h) return "twins of half-edge " + std::to_string(h) + " disagree";
       if (from(o) != to(h) || to(o) != from(h))
         return "half-edge " + std::to_string(h) + " and its twin are not opposite";
       if (edgeLocked_[o] != edgeLocked_[h])
@@ -431,9 +429,9 @@ std::string TriMesh::validate() const {
     Index fan = 0;
     forEachOutgoing(v, [&](Index) { ++fan; });
     if (fan != incident[v]) return "vertex " + std::to_string(v) + " is not manifold";
-    if (opposite_[h] != kInvalid) {  // then no incident boundary edge may exist
+    if (he_[h].opposite != kInvalid) {  // then no incident boundary edge may exist
       bool boundary = false;
-      forEachOutgoing(v, [&](Index e) { boundary |= opposite_[e] == kInvalid; });
+      forEachOutgoing(v, [&](Index e) { boundary |= he_[e].opposite == kInvalid; });
       if (boundary) return "vertex " + std::to_string(v) + " does not start at its boundary";
     }
   }
@@ -445,7 +443,7 @@ TriMesh::Index TriMesh::numBoundaryEdges() const {
   Index n = 0;
   for (Index f = 0; f < faceSlots(); ++f)
     if (faceAlive(f))
-      for (int i = 0; i < 3; ++i) n += opposite_[3 * f + i] == kInvalid;
+      for (int i = 0; i < 3; ++i) n += he_[3 * f + i].opposite == kInvalid;
   return n;
 }
 
@@ -455,8 +453,8 @@ int TriMesh::eulerCharacteristic() const {
 }
 
 std::size_t TriMesh::memoryBytes() const {
-  return vertices_.capacity() * sizeof(Vertex) +
-         (corners_.capacity() + opposite_.capacity()) * sizeof(Index) + edgeLocked_.capacity() +
+  return vertices_.capacity() * sizeof(Vertex) + he_.capacity() * sizeof(HalfedgeSlot) +
+         edgeLocked_.capacity() +
          (freeFaces_.capacity() + freeVertices_.capacity()) * sizeof(Index);
 }
 

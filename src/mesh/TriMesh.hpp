@@ -51,8 +51,8 @@ class TriMesh {
   Index numVertices() const { return numVertices_; }
   Index numFaces() const { return numFaces_; }
   Index vertexSlots() const { return static_cast<Index>(vertices_.size()); }
-  Index faceSlots() const { return static_cast<Index>(corners_.size() / 3); }
-  bool faceAlive(Index f) const { return corners_[3 * f] != kInvalid; }
+  Index faceSlots() const { return static_cast<Index>(he_.size() / 3); }
+  bool faceAlive(Index f) const { return he_[3 * f].corner != kInvalid; }
   bool vertexAlive(Index v) const { return !(vertices_[v].flags & kDead); }
 
   // ---- vertices ---------------------------------------------------------------
@@ -63,23 +63,23 @@ class TriMesh {
   void lockVertex(Index v) { vertices_[v].flags |= kLocked; }
   bool isBoundaryVertex(Index v) const {
     const Index h = vertices_[v].halfedge;
-    return h != kInvalid && opposite_[h] == kInvalid;
+    return h != kInvalid && he_[h].opposite == kInvalid;
   }
 
   // ---- half-edges ---------------------------------------------------------------
   static Index face(Index h) { return h / 3; }
   static Index next(Index h) { return h - h % 3 + (h % 3 + 1) % 3; }
   static Index prev(Index h) { return h - h % 3 + (h % 3 + 2) % 3; }
-  Index opposite(Index h) const { return opposite_[h]; }
-  Index from(Index h) const { return corners_[h]; }
-  Index to(Index h) const { return corners_[next(h)]; }
-  bool isBoundaryEdge(Index h) const { return opposite_[h] == kInvalid; }
+  Index opposite(Index h) const { return he_[h].opposite; }
+  Index from(Index h) const { return he_[h].corner; }
+  Index to(Index h) const { return he_[next(h)].corner; }
+  bool isBoundaryEdge(Index h) const { return he_[h].opposite == kInvalid; }
   // Feature edges (curves) and boundary edges are never flipped, split or collapsed.
-  bool isLockedEdge(Index h) const { return edgeLocked_[h] || opposite_[h] == kInvalid; }
+  bool isLockedEdge(Index h) const { return edgeLocked_[h] || he_[h].opposite == kInvalid; }
   void lockEdge(Index h);
-  Index corner(Index f, int i) const { return corners_[3 * f + i]; }
+  Index corner(Index f, int i) const { return he_[3 * f + i].corner; }
   std::array<Index, 3> faceVertices(Index f) const {
-    return {corners_[3 * f], corners_[3 * f + 1], corners_[3 * f + 2]};
+    return {he_[3 * f].corner, he_[3 * f + 1].corner, he_[3 * f + 2].corner};
   }
 
   // Half-edge from a to b, or kInvalid when there is no such edge.
@@ -94,7 +94,7 @@ class TriMesh {
     Index h = start;
     do {
       fn(h);
-      h = opposite_[prev(h)];
+      h = he_[prev(h)].opposite;
     } while (h != kInvalid && h != start);
   }
   // The vertex at the end of every outgoing edge (the ring of v); for boundary
@@ -106,7 +106,7 @@ class TriMesh {
       fn(to(h));
       last = h;
     });
-    if (last != kInvalid && opposite_[prev(last)] == kInvalid) fn(from(prev(last)));
+    if (last != kInvalid && he_[prev(last)].opposite == kInvalid) fn(from(prev(last)));
   }
   Index valence(Index v) const;
 
@@ -156,8 +156,13 @@ class TriMesh {
   void fixOutgoing(Index v);  // restore the boundary-first invariant of v
 
   std::vector<Vertex> vertices_;
-  std::vector<Index> corners_;            // 3 per face; corners_[3f] == kInvalid when dead
-  std::vector<Index> opposite_;           // 3 per face
+  // Per half-edge its start corner and its twin, side by side: a walk around a
+  // vertex reads both for each face, from one cache line instead of two.
+  struct HalfedgeSlot {
+    Index corner;    // he_[3f].corner == kInvalid when face f is dead
+    Index opposite;  // kInvalid on the boundary
+  };
+  std::vector<HalfedgeSlot> he_;          // 3 per face
   std::vector<std::uint8_t> edgeLocked_;  // 3 per face, mirrored on twins
   std::vector<Index> freeFaces_;
   std::vector<Index> freeVertices_;
