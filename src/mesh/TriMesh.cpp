@@ -1,6 +1,7 @@
 #include "mesh/TriMesh.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <unordered_map>
 #include <unordered_set>
@@ -390,6 +391,81 @@ std::vector<TriMesh::Index> TriMesh::compact() {
   freeFaces_.clear();
   freeVertices_.clear();
   return vmap;
+}
+
+namespace {
+// Bits 3k, 3k+1, 3k+2 of the code are bit k of x, y, z (10 bits each).
+std::uint32_t mortonCode(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
+  const auto spread = [](std::uint32_t v) {
+    v = (v | (v << 16)) & 0x030000FFu;
+    v = (v | (v << 8)) & 0x0300F00Fu;
+    v = (v | (v << 4)) & 0x030C30C3u;
+    return (v | (v << 2)) & 0x09249249u;
+  };
+  return spread(x) | (spread(y) << 1) | (spread(z) << 2);
+}
+}  // namespace
+
+bool TriMesh::sortForLocality(double tolerance, std::vector<Index>* newVertex,
+                              std::vector<Index>* newFace) {
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  for (const Vertex& v : vertices_)
+    if (!(v.flags & kDead)) {
+      lo = lo.cwiseMin(v.x);
+      hi = hi.cwiseMax(v.x);
+    }
+  if (!(lo.x() <= hi.x())) return false;  // no live vertex
+  const Vec3 scale = (1023.0 / (hi - lo).cwiseMax(1e-300).array()).matrix();
+  // Key: the code (dead slots past every code) above the slot.
+  std::vector<std::uint64_t> keys(vertices_.size());
+  Index outOfOrder = 0;
+  std::uint64_t last = 0;
+  for (Index v = 0; v < vertexSlots(); ++v) {
+    std::uint64_t code = std::uint64_t{1} << 31;
+    if (vertexAlive(v)) {
+      const Vec3 c = (vertices_[v].x - lo).cwiseProduct(scale);
+      code = mortonCode(static_cast<std::uint32_t>(c.x()), static_cast<std::uint32_t>(c.y()),
+                        static_cast<std::uint32_t>(c.z()));
+      if (code < last) ++outOfOrder;
+      last = code;
+    }
+    keys[v] = (code << 32) | static_cast<std::uint32_t>(v);
+  }
+  if (outOfOrder <= tolerance * numVertices_) return false;
+  std::sort(keys.begin(), keys.end());
+  newVertex->assign(vertices_.size(), kInvalid);
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    (*newVertex)[keys[i] & 0xFFFFFFFFu] = static_cast<Index>(i);
+  std::vector<std::uint64_t>().swap(keys);
+
+  // Faces in the order of the first new vertex around them.
+  newFace->assign(static_cast<std::size_t>(faceSlots()), kInvalid);
+  std::vector<Index> oldVertex(vertices_.size());
+  for (Index v = 0; v < vertexSlots(); ++v) oldVertex[(*newVertex)[v]] = v;
+  Index nf = 0;
+  for (const Index v : oldVertex)
+    forEachOutgoing(v, [&](Index h) {
+      Index& f = (*newFace)[face(h)];
+      if (f == kInvalid) f = nf++;
+    });
+  std::vector<Index>().swap(oldVertex);
+  for (Index& f : *newFace)
+    if (f == kInvalid) f = nf++;
+
+  const auto mapH = [&](Index h) {
+    return h == kInvalid ? kInvalid : 3 * (*newFace)[face(h)] + h % 3;
+  };
+  for (Vertex& v : vertices_) v.halfedge = mapH(v.halfedge);
+  for (HalfedgeSlot& e : he_) {
+    if (e.corner != kInvalid) e.corner = (*newVertex)[e.corner];
+    e.opposite = mapH(e.opposite);
+  }
+  permuteSlots(vertices_, *newVertex);
+  permuteSlots<HalfedgeSlot, 3>(he_, *newFace);
+  permuteSlots<std::uint8_t, 3>(edgeLocked_, *newFace);
+  for (Index& f : freeFaces_) f = (*newFace)[f];
+  for (Index& v : freeVertices_) v = (*newVertex)[v];
+  return true;
 }
 
 std::string TriMesh::validate() const {

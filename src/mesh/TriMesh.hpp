@@ -14,6 +14,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geometry/Vec.hpp"
@@ -138,6 +139,32 @@ class TriMesh {
 
   // Removes dead slots; old-to-new vertex index map returned (kInvalid for dead).
   std::vector<Index> compact();
+
+  // Renumbers the vertex slots along a Morton curve of their positions and the face
+  // slots in the order of their first vertex, dead slots last: the neighbours of a
+  // vertex then sit a few cache lines from it, where insertion order scatters them
+  // over the whole mesh. Does nothing and returns false when at most `tolerance`
+  // of the live vertices are out of that order; else returns true with
+  // (*newVertex)[old] and (*newFace)[old], for the caller's per-slot data.
+  bool sortForLocality(double tolerance, std::vector<Index>* newVertex,
+                       std::vector<Index>* newFace);
+
+  // Moves block i of a (its elements block i .. block i + block - 1) to block to[i],
+  // for i < to.size(), in place (to: a permutation of 0 .. to.size() - 1).
+  template <class T, int block = 1>
+  static void permuteSlots(std::vector<T>& a, const std::vector<Index>& to) {
+    std::vector<bool> done(to.size(), false);
+    for (std::size_t i = 0; i < to.size(); ++i) {
+      if (done[i]) continue;
+      T carried[block];
+      for (int k = 0; k < block; ++k) carried[k] = a[block * i + k];
+      for (std::size_t j = static_cast<std::size_t>(to[i]); !done[i];
+           j = static_cast<std::size_t>(to[j])) {
+        for (int k = 0; k < block; ++k) std::swap(carried[k], a[block * j + k]);
+        done[j] = true;
+      }
+    }
+  }
 
   // Full consistency check: twins, orientation, manifold vertices, vertex
   // half-edges, counts. Returns an empty string when valid, else what is wrong.
