@@ -50,8 +50,8 @@ void PatchRemesher::smoothAllVertices() {
       if (size_.size() < newVertex.size()) size_.resize(newVertex.size(), options_.targetLength);
       TriMesh::permuteSlots(size_, newVertex);
     }
-    if (faceInverted_.size() < newFace.size()) faceInverted_.resize(newFace.size(), 0);
-    TriMesh::permuteSlots(faceInverted_, newFace);
+    if (faceNormalCos_.size() < newFace.size()) faceNormalCos_.resize(newFace.size(), kUnknownCos);
+    TriMesh::permuteSlots(faceNormalCos_, newFace);
   }
   for (Index v = 0; v < mesh_.vertexSlots(); ++v) {
     if (!dirty_[v] || !mesh_.vertexAlive(v) || mesh_.isLocked(v) || mesh_.isBoundaryVertex(v))
