@@ -171,7 +171,11 @@ bool TriMesh::canFlip(Index h) const {
   const Index c = he_[prev(h)].corner;
   const Index d = he_[prev(he_[h].opposite)].corner;
   if (c == d) return false;
-  return findHalfedge(c, d) == kInvalid && findHalfedge(d, c) == kInvalid;
+  // Is d a neighbour of c? One walk around c instead of a walk around each: on a
+  // manifold mesh c's walk sees c->d, and d->c as the incoming edge at its end.
+  bool adjacent = false;
+  forEachNeighbour(c, [&](Index w) { adjacent = adjacent || w == d; });
+  return !adjacent;
 }
 
 bool TriMesh::flip(Index h) {
