@@ -368,6 +368,24 @@ int GmshSurface::parityInside(const Vec2& uvIn) const {
   return (count % 2 == 0) == targetInside ? 1 : 0;
 }
 
+bool GmshSurface::onTrim(const Vec2& uvIn) const {
+  const Vec2 uv = wrap(uvIn);
+  const int c = cellOf(uv);
+  if (c < 0) return false;
+  const auto it = segments_.find(c);
+  if (it == segments_.end()) return false;
+  // Roundoff of the parameters, not the sampling error of a curved trim: only
+  // points the curve's own polyline passes through (straight trims) count.
+  const double tol = 1e-9 * (uvMax_ - uvMin_).norm();
+  for (const Segment& s : it->second) {
+    const Vec2 ab = s.b - s.a;
+    const double len2 = ab.squaredNorm();
+    const double w = len2 > 0 ? std::clamp((uv - s.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    if ((s.a + w * ab - uv).norm() <= tol) return true;
+  }
+  return false;
+}
+
 bool GmshSurface::inside(const Vec2& uv) const {
   const int c = cellOf(uv);
   if (c < 0) return false;
@@ -637,11 +655,22 @@ SurfacePoint GmshSurface::closestPoint(const Vec3& p, const Vec2* hint) const {
     return pulled;
   }
   SurfacePoint q = pointFrom(e);
+  // On a trim curve up to roundoff: the midpoint of two vertices of a straight
+  // trim (a plane's line edge) is on it too, and a vertex there makes a sliver
+  // of zero height with the curve, whose splits make more (m6_screw: 351 nodes
+  // within 1e-3 of one edge of a 1.6-wide plane).
+  if (nearTrim && onTrim(uv)) {
+    q.trimmed = true;
+    return q;
+  }
   // Held on a bound of a non-periodic direction: the unconstrained closest
   // point is past the face's edge there (crankarm's cone, cut at v = 0:
   // hundreds of vertices piled on one point of that circle).
-  const bool heldU = !periodicU_ && (uv.x() <= uvMin_.x() || uv.x() >= uvMax_.x());
-  const bool heldV = !periodicV_ && (uv.y() <= uvMin_.y() || uv.y() >= uvMax_.y());
+  const Vec2 margin = 1e-9 * (uvMax_ - uvMin_);
+  const bool heldU =
+      !periodicU_ && (uv.x() <= uvMin_.x() + margin.x() || uv.x() >= uvMax_.x() - margin.x());
+  const bool heldV =
+      !periodicV_ && (uv.y() <= uvMin_.y() + margin.y() || uv.y() >= uvMax_.y() - margin.y());
   q.trimmed = heldU || heldV;
   return q;
 }

@@ -60,6 +60,8 @@ class GmshSurface : public Surface {
   // trim segments crossed on the way to the nearest classified cell of the same
   // row or column. -1 when no such cell is within reach.
   int parityInside(const Vec2& uv) const;
+  // uv lies on a sampled trim segment, up to roundoff.
+  bool onTrim(const Vec2& uv) const;
   void addSegment(const Vec2& a, const Vec2& b);
 
   int tag_;

@@ -67,7 +67,7 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
   // L = 5.2) and following it costs hundreds of thousands of triangles; like
   // Gmsh's Mesh.MeshSizeMin, the spacing stops there. Never below the smallest
   // edge the patches may make either.
-  const double floor = std::max(options.targetLength / 8.0, options.minEdgeLength);
+  const double floor = options.sizeFloor();
   const auto edgeTarget = [&](double a, double b) { return std::max(std::min(a, b), floor); };
 
   // Split: every edge longer than 1.5 times its target at the curve point

@@ -6,6 +6,7 @@
 // 0.1 L edges on its boundary to L edges one triangle in, and the triangles
 // along the boundary are caps and needles (a 0.05-thick plate: 58% of the top's
 // triangles above theta_min / 2).
+#include <algorithm>
 #include <functional>
 #include <queue>
 
@@ -15,31 +16,53 @@ namespace remesh6d {
 
 namespace {
 constexpr double kGradation = 0.3;
+// 1.5 / 0.5: the longest edge SAMPLING leaves over the shortest OPTIMIZING keeps.
+constexpr double kLockedRatio = 3.0;
 }  // namespace
 
 void PatchRemesher::initSizes() {
   const double target = options_.targetLength;
   size_.assign(static_cast<std::size_t>(mesh_.vertexSlots()), target);
+  // The locked edges that set sizes: into a conical point (zero normal,
+  // Metric6D) the length is the 3D one, not the 6D spacing the curve stage
+  // chose along the curve.
+  const auto forEachLockedEdge = [&](auto&& fn) {
+    for (Index f = 0; f < mesh_.faceSlots(); ++f) {
+      if (!mesh_.faceAlive(f)) continue;
+      for (int i = 0; i < 3; ++i) {
+        const Index h = 3 * f + i;
+        if (!mesh_.isLockedEdge(h)) continue;
+        const Index a = mesh_.from(h), b = mesh_.to(h);
+        if (mesh_.normal(a).squaredNorm() == 0.0 || mesh_.normal(b).squaredNorm() == 0.0) continue;
+        fn(a, b, length(a, b));
+      }
+    }
+  };
+  // A locked edge cannot be split: the triangle on it needs an apex about its
+  // length away, so a vertex of it gets no size below kLockedRatio times less.
+  // Where a CAD curve much shorter than its neighbour meets it (block.stp: a
+  // 0.006 curve next to 0.77 edges, L = 6.1), the size of the short one would
+  // make SAMPLING split, again and again, the edges from the long one's ends,
+  // each split halving the distance of a new vertex to the long edge: slivers
+  // by the thousand piled into the corner. With the bound the corner has a few
+  // needles at the short curve, which no size can avoid there.
+  std::vector<double> longest(size_.size(), 0.0);
+  forEachLockedEdge([&](Index a, Index b, double l) {
+    longest[a] = std::max(longest[a], l);
+    longest[b] = std::max(longest[b], l);
+  });
   using Entry = std::pair<double, Index>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> front;
-  for (Index f = 0; f < mesh_.faceSlots(); ++f) {
-    if (!mesh_.faceAlive(f)) continue;
-    for (int i = 0; i < 3; ++i) {
-      const Index h = 3 * f + i;
-      if (!mesh_.isLockedEdge(h)) continue;
-      const Index a = mesh_.from(h), b = mesh_.to(h);
-      // Into a conical point (zero normal, Metric6D) the length is the 3D one,
-      // not the 6D spacing the curve stage chose along the curve.
-      if (mesh_.normal(a).squaredNorm() == 0.0 || mesh_.normal(b).squaredNorm() == 0.0) continue;
-      const double l = length(a, b);
-      if (l >= shortLength_) continue;
-      for (const Index v : {a, b})
-        if (l < size_[v]) {
-          size_[v] = l;
-          front.emplace(l, v);
-        }
+  forEachLockedEdge([&](Index a, Index b, double l) {
+    if (l >= shortLength_) return;
+    for (const Index v : {a, b}) {
+      const double s = std::max(l, longest[v] / kLockedRatio);
+      if (s < size_[v]) {
+        size_[v] = s;
+        front.emplace(s, v);
+      }
     }
-  }
+  });
   // Dijkstra over the edges: size(w) <= size(v) + kGradation |vw|.
   while (!front.empty()) {
     const auto [s, v] = front.top();
