@@ -21,6 +21,7 @@
 #include "cad/PatchStage.hpp"
 #include "cad/Stitcher.hpp"
 #include "cad/TemporaryOutput.hpp"
+#include "cad/TriangleEstimate.hpp"
 #include "metric/Metric6D.hpp"
 
 namespace remesh6d {
@@ -129,22 +130,68 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   if (used.minEdgeLength <= 0.0) used.minEdgeLength = 1e-5 * model.box.diagonal();
   if (used.targetLength <= 0.0 && options.relativeSize > 0.0)
     used.targetLength = options.relativeSize * model.box.diagonal();
+  // Clearances depend on h s only: the L choice below foresees them.
+  t = Clock::now();
+  std::vector<std::unique_ptr<PatchClearance>> clearances(jobs.size());
+  parallelFor(jobs.size(), threads, [&](std::size_t i) {
+    clearances[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] {
+      return std::make_unique<PatchClearance>(jobs[i]->patch(), model, jobs[i]->surface(),
+                                              used.normalWeight());
+    });
+  });
+  std::map<int, const PatchClearance*> clearanceByTag;
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    clearanceByTag[jobs[i]->patch().tag] = clearances[i].get();
+  const double clearanceSeconds = since(t);
   if (used.targetLength <= 0.0) {
-    // n equilateral 6D triangles of side L cover the 6D area: A6 = n sqrt(3)/4 L^2.
+    // n equilateral 6D triangles of side L cover the 6D area: A6 = n sqrt(3)/4 L^2,
+    // where the local target is L; thin faces and short curves make it smaller
+    // there, which TriangleEstimate foresees.
     const Metric6D metric(used.normalWeight());
+    std::vector<std::vector<PatchClearance::Sample>> samples(jobs.size());
+    parallelFor(jobs.size(), threads, [&](std::size_t i) {
+      samples[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag),
+                            [&] { return clearances[i]->samples(); });
+    });
+    // A curve is spaced as its narrowest and its 6D-longest side need.
+    struct Along {
+      double clearance, step, length;
+    };
+    std::map<std::pair<int, int>, Along> along;
+    for (const auto& list : samples)
+      for (const auto& s : list) {
+        const auto [it, fresh] = along.emplace(std::make_pair(s.curve, s.index),
+                                               Along{s.clearance, s.step, s.curveLength});
+        if (fresh) continue;
+        it->second.clearance = std::min(it->second.clearance, s.clearance);
+        it->second.step = std::max(it->second.step, s.step);
+        it->second.length = std::max(it->second.length, s.curveLength);
+      }
+    std::vector<TriangleEstimate::Patch> patches(jobs.size());
     double area6 = 0.0;
-    for (const auto& job : jobs) {
-      const CadPatch& p = job->patch();
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      const CadPatch& p = jobs[i]->patch();
       for (std::size_t f = 0; f < p.triangles.size(); ++f) {
         const auto& tri = p.triangles[f];
-        Vec3 n[3];
-        for (int k = 0; k < 3; ++k) n[k] = job->surface().evaluate(p.cornerUV[f][k]).n;
-        area6 +=
-            metric.area(p.nodes[tri[0]].x, n[0], p.nodes[tri[1]].x, n[1], p.nodes[tri[2]].x, n[2]);
+        TriangleEstimate::Triangle e;
+        for (int k = 0; k < 3; ++k) {
+          e.x[k] = p.nodes[tri[k]].x;
+          e.n[k] = jobs[i]->surface().evaluate(p.cornerUV[f][k]).n;
+        }
+        e.area6 = metric.area(e.x[0], e.n[0], e.x[1], e.n[1], e.x[2], e.n[2]);
+        area6 += e.area6;
+        patches[i].triangles.push_back(e);
+      }
+      for (const auto& s : samples[i]) {
+        const Along& a = along[{s.curve, s.index}];
+        patches[i].sources.push_back(
+            TriangleEstimate::Source{s.x, s.n, a.clearance, s.step, a.step, a.length});
       }
     }
-    used.targetLength =
-        std::sqrt(area6 / (static_cast<double>(options.targetTriangles) * std::sqrt(3.0) / 4.0));
+    const double n = static_cast<double>(options.targetTriangles);
+    const double plain = std::sqrt(area6 / (n * std::sqrt(3.0) / 4.0));
+    const TriangleEstimate estimate(std::move(patches), used);
+    used.targetLength = estimate.targetLengthFor(n, plain);
   }
   if (!(used.targetLength > 0.0)) throw std::invalid_argument("--size must be > 0");
   summary.used = used;
@@ -153,16 +200,6 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   t = Clock::now();
   CurveTargets targets;
   {
-    std::vector<std::unique_ptr<PatchClearance>> clearances(jobs.size());
-    std::map<int, const PatchClearance*> clearanceByTag;
-    parallelFor(jobs.size(), threads, [&](std::size_t i) {
-      clearances[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] {
-        return std::make_unique<PatchClearance>(jobs[i]->patch(), model, jobs[i]->surface(),
-                                                used.normalWeight());
-      });
-    });
-    for (std::size_t i = 0; i < jobs.size(); ++i)
-      clearanceByTag[jobs[i]->patch().tag] = clearances[i].get();
     std::vector<std::vector<CurveNode>> resampled(model.curves.size());
     parallelFor(model.curves.size(), threads, [&](std::size_t i) {
       const CadCurve& c = model.curves[i];
@@ -203,7 +240,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
         curveNodes += static_cast<long>(resampled[i].size());
         targets[model.curves[i].tag] = std::move(resampled[i]);
       }
-    summary.curveSeconds = since(t);
+    summary.curveSeconds = since(t) + clearanceSeconds;
     report("curves: " + std::to_string(targets.size()) + " curves resampled, " +
            std::to_string(curveNodes) + " nodes (" + fixed(summary.curveSeconds) + " s)");
   }

@@ -93,4 +93,20 @@ double PatchClearance::distance(int curveTag, const Vec3& x, const Vec3& n) cons
   return best;
 }
 
+std::vector<PatchClearance::Sample> PatchClearance::samples() const {
+  std::vector<Sample> out;
+  for (const Polyline& line : curves_) {
+    double length = 0.0;
+    for (std::size_t i = 0; i + 1 < line.x.size(); ++i)
+      length += metric_.length(line.x[i], line.n[i], line.x[i + 1], line.n[i + 1]);
+    for (std::size_t i = 0; i < line.x.size(); ++i)
+      out.push_back(Sample{line.tag, static_cast<int>(i), line.x[i], line.n[i],
+                           distance(line.tag, line.x[i], line.n[i]), length,
+                           i + 1 < line.x.size()
+                               ? metric_.length(line.x[i], line.n[i], line.x[i + 1], line.n[i + 1])
+                               : 0.0});
+  }
+  return out;
+}
+
 }  // namespace remesh6d

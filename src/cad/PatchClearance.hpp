@@ -24,6 +24,16 @@ class PatchClearance {
   // infinite when there is none.
   double distance(int curveTag, const Vec3& x, const Vec3& n) const;
 
+  // The samples of every boundary curve with their clearance, and the curve's
+  // 6D length along the samples: what the triangle count estimate needs.
+  struct Sample {
+    int curve = 0, index = 0;  // curve tag, sample number along it (same t on every patch)
+    Vec3 x = Vec3::Zero(), n = Vec3::Zero();
+    double clearance = 0.0, curveLength = 0.0;
+    double step = 0.0;  // 6D length to the next sample of the curve (0 at its end)
+  };
+  std::vector<Sample> samples() const;
+
  private:
   struct Polyline {
     int tag = 0, begin = -1, end = -1;

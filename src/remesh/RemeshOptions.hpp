@@ -22,10 +22,10 @@ struct RemeshOptions {
   int flipBudgetPerEdge = 8;
 
   double normalWeight() const { return scale * anisotropy; }  // h * s
-  // The smallest local target (curve stage and graded sizes): L / 8, as Gmsh's
-  // Mesh.MeshSizeMin, and never below the smallest edge the patches may make.
-  // Features narrower than that are modelling details; following them costs
-  // triangles by the hundred thousand (fridge_opened's hinges, block.stp).
+  // The smallest local target of the curve stage: L / 8 (as Gmsh's
+  // Mesh.MeshSizeMin), never below hmin. Features narrower than that are
+  // modelling details; following them costs triangles by the hundred thousand
+  // (fridge_opened's hinges, block.stp).
   double sizeFloor() const {
     return targetLength / 8.0 > minEdgeLength ? targetLength / 8.0 : minEdgeLength;
   }
