@@ -89,7 +89,8 @@ const std::vector<OptionSpec>& options() {
        }},
       {{"--target-triangles"},
        "N",
-       "choose L so that about N triangles come out (N = A6 / (sqrt(3)/4 L^2))",
+       "choose L so that about N triangles come out (the 6D area over sqrt(3)/4 L^2, with thin "
+       "faces and graded sizes foreseen)",
        "20000",
        [](CommandLine& c, const std::string& v) {
          c.targetTriangles = integer("--target-triangles", v, 1);
