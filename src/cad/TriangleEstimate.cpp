@@ -14,11 +14,13 @@ const double kUnitArea = std::sqrt(3.0) / 4.0;
 // Initial triangles (diagonal / 20) are split at most this many times (4^5
 // pieces): enough to follow the grading around a curve sampled at L / 24.
 constexpr int kMaxDepth = 5;
-// L grows at most this much over the L of the area alone: there the area
-// would give 1/16 of the count asked, the rest is the curve network (every
-// curve at least one edge: block.stp keeps 27k triangles at any L), which a
-// larger L does not thin out but only coarsens further.
-constexpr double kMaxGrowth = 4.0;
+// L grows at most this much over the L of the area alone. The estimate takes
+// a strongly curved small fillet for area, but the patch stage meshes it worse,
+// with more triangles, at a coarser L (fridge_opened's quarter tori: 2,401 ->
+// 4,847 triangles from L = 5.2 to 11.2, the model 48.7k -> 53.8k, mean smallest
+// angle 37 -> 25 deg; at 1.5 L0: 42.2k, 33 deg, 24 patches below the quality
+// asked, as at L0).
+constexpr double kMaxGrowth = 1.5;
 // The least worthwhile slope of log count against log L.
 constexpr double kFlatSlope = 0.5;
 
