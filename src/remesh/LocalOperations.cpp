@@ -17,6 +17,19 @@ constexpr double kFlatTolerance = 1e-12;
 constexpr double kNearlyInvertedMarginDeg = 3.0;
 // Below the cosine of every threshold, 180 degrees included.
 constexpr double kDegenerateCos = -2.0;
+
+Vec3 arcMidpoint(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb) {
+  const Vec3 chord = b - a;
+  const Vec3 mean = na + nb;
+  const double cosTurn = std::clamp(na.dot(nb), -1.0, 1.0);
+  if (!(mean.squaredNorm() > 1e-12) || cosTurn >= 1.0) return 0.5 * (a + b);
+  // A circular arc turning by theta over the chord c bulges by |c| tan(theta/4) / 2,
+  // outwards where the normals open along the edge (convex), inwards otherwise.
+  const double bulge = 0.5 * chord.norm() * std::tan(0.25 * std::acos(cosTurn));
+  const double side = (nb - na).dot(chord) >= 0.0 ? 1.0 : -1.0;
+  return 0.5 * (a + b) + side * bulge * mean.normalized();
+}
+
 }  // namespace
 
 PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const RemeshOptions& options)
@@ -115,7 +128,11 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   if ((va.x - vb.x).squaredNorm() < 4.0 * options_.minEdgeLength * options_.minEdgeLength)
     return TriMesh::kInvalid;
   const Vec2 hint = surface_.blendParameters(va.uv, vb.uv, 0.5);
-  const SurfacePoint q = surface_.closestPoint(0.5 * (va.x + vb.x), &hint);
+  SurfacePoint q = surface_.closestPoint(0.5 * (va.x + vb.x), &hint);
+  // A long edge around a narrow fillet: the chord's midpoint lies inside the arc
+  // by more than the fillet's width, and its closest point falls past the trim
+  // line. The midpoint of the arc through a and b with their normals does not.
+  if (q.trimmed) q = surface_.closestPoint(arcMidpoint(va.x, va.n, vb.x, vb.n), &hint);
   // A midpoint off the trimmed face would become an interior vertex on its
   // boundary (cylinder_small_fillet: interior vertices piled onto the fillet's
   // trim circle, zero-length edges).
