@@ -16,9 +16,6 @@
 
 namespace remesh6d {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegree = kPi / 180.0;
-
 class Metric6D {
  public:
   explicit Metric6D(double normalWeight) : w2_(normalWeight * normalWeight) {}

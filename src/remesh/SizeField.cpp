@@ -56,7 +56,10 @@ void PatchRemesher::initSizes() {
   forEachLockedEdge([&](Index a, Index b, double l) {
     if (l >= shortLength_) return;
     for (const Index v : {a, b}) {
-      const double s = std::max(l, longest[v] / kLockedRatio);
+      // Never zero: a zero-length locked edge would make every ratio to the
+      // target infinite (or NaN) in SAMPLING.
+      const double s = std::max(
+          {l, longest[v] / kLockedRatio, options_.minEdgeLength, 1e-9 * options_.targetLength});
       if (s < size_[v]) {
         size_[v] = s;
         front.emplace(s, v);

@@ -12,8 +12,6 @@ using namespace remesh6d;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // The patch node nearest to p: the hint a remesher would have.
 Vec2 nearestUV(const CadPatch& patch, const Vec3& p) {
   const CadPatch::Node* best = &patch.nodes[0];

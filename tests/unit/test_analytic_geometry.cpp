@@ -19,8 +19,6 @@ using namespace remesh6d;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Surface point from parameters, through the concrete class of a closed model.
 SurfacePoint evaluateClosed(const Surface& s, const Vec2& uv) {
   if (auto* e = dynamic_cast<const Ellipsoid*>(&s)) return e->evaluate(uv);

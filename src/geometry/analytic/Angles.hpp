@@ -3,9 +3,10 @@
 
 #include <cmath>
 
+#include "geometry/Vec.hpp"
+
 namespace remesh6d {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 
 // Representative of `a` in (-pi, pi].
