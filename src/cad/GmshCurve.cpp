@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cad/GmshSession.hpp"
 #include "cad/PatchClearance.hpp"
 
 namespace remesh6d {
@@ -112,7 +113,10 @@ CurvePoint GmshCurve::closestPoint(const Vec3& p, const double* hint) const {
     b.xyz[1] = p.y();
     b.xyz[2] = p.z();
     try {
-      gmsh::model::getClosestPoint(1, tag_, b.xyz, b.closest, b.param);
+      {
+        const std::lock_guard<std::mutex> lock(gmshFailingCallMutex());
+        gmsh::model::getClosestPoint(1, tag_, b.xyz, b.closest, b.param);
+      }
       double global = std::min(std::max(b.param[0], t0_), t1_);
       newton(p, global);
       if ((evaluate(global).x - p).norm() < (evaluate(t).x - p).norm()) t = global;
@@ -136,7 +140,10 @@ Vec3 GmshCurveSide::normalAt(const CurvePoint& p) const {
   auto normalAtT = [&](double t, Vec3& n) {
     b.t[0] = t;
     try {
-      gmsh::model::reparametrizeOnSurface(1, curve_, b.t, surface_, b.uv, 0);
+      {
+        const std::lock_guard<std::mutex> lock(gmshFailingCallMutex());
+        gmsh::model::reparametrizeOnSurface(1, curve_, b.t, surface_, b.uv, 0);
+      }
       gmsh::model::getNormal(surface_, b.uv, b.n);
       gmsh::model::getDerivative(2, surface_, b.uv, b.d1);
     } catch (const std::string&) {

@@ -37,6 +37,11 @@ bool GmshSession::active() {
   return sessionAlive;
 }
 
+std::mutex& gmshFailingCallMutex() {
+  static std::mutex m;
+  return m;
+}
+
 std::string firstLine(const std::string& message) {
   std::string line = message.substr(0, message.find('\n'));
   const auto begin = line.find_first_not_of(" \t\r");

@@ -2,6 +2,7 @@
 // Gmsh is a process-wide singleton: at most one GmshSession may be alive at a time.
 #pragma once
 
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -19,6 +20,13 @@ class GmshSession {
 
   static bool active();
 };
+
+// Held around the Gmsh calls whose failure is routine (a global projection, an
+// inverse mapping that does not converge) when patches run on threads: Gmsh
+// reports an error through its process-wide message state before throwing, and
+// Gmsh 4.8.4 documents no thread safety for that path. The evaluations
+// (getValue, getDerivative, getNormal) do not fail and run unlocked.
+std::mutex& gmshFailingCallMutex();
 
 // First line of a (possibly multi-line) message, trimmed: our errors are one line.
 std::string firstLine(const std::string& message);

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cad/GmshCurve.hpp"
+#include "cad/GmshSession.hpp"
 
 namespace remesh6d {
 
@@ -613,7 +614,10 @@ SurfacePoint GmshSurface::closestPoint(const Vec3& p, const Vec2* hint) const {
     b.xyz[1] = p.y();
     b.xyz[2] = p.z();
     try {
-      gmsh::model::getClosestPoint(2, tag_, b.xyz, b.closest, b.param);
+      {
+        const std::lock_guard<std::mutex> lock(gmshFailingCallMutex());
+        gmsh::model::getClosestPoint(2, tag_, b.xyz, b.closest, b.param);
+      }
       // Its uv by our own Newton onto that (on-surface) point from the nearest
       // initial node: Gmsh's getParametrization recurses for minutes on some
       // faces (crankarm) and throws on others.
