@@ -62,6 +62,7 @@ class TriMesh {
   const Vec3& normal(Index v) const { return vertices_[v].n; }
   bool isLocked(Index v) const { return vertices_[v].flags & kLocked; }
   void lockVertex(Index v) { vertices_[v].flags |= kLocked; }
+  void unlockVertex(Index v) { vertices_[v].flags &= static_cast<std::uint8_t>(~kLocked); }
   bool isBoundaryVertex(Index v) const {
     const Index h = vertices_[v].halfedge;
     return h != kInvalid && he_[h].opposite == kInvalid;

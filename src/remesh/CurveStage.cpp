@@ -213,6 +213,10 @@ std::vector<TriMesh::Index> conformChain(TriMesh& mesh, const Surface& surface,
       ++i;
       continue;
     }
+    // Locked by an earlier round (the CAD path conforms again when another patch
+    // had to keep a node): an interior chain node belongs to this curve alone,
+    // and the lock is put back below on whatever stays.
+    mesh.unlockVertex(chain[i]);
     bool removed = false;
     for (const std::size_t j : {i + 1, i - 1}) {
       const TriMesh::Index h = mesh.findHalfedge(chain[i], chain[j]);

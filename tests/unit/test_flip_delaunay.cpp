@@ -15,6 +15,7 @@
 #include <cmath>
 #include <random>
 
+#include "PlaneSurface.hpp"
 #include "geometry/Surface.hpp"
 #include "mesh/TriMesh.hpp"
 #include "remesh/PatchRemesher.hpp"
@@ -22,26 +23,9 @@
 
 using namespace remesh6d;
 using Index = TriMesh::Index;
+using remesh6d::testing::PlaneSurface;
 
 namespace {
-
-// The plane z = 0 over the unit square: closest point drops z, normal +z, uv = (x, y).
-class PlaneSurface final : public Surface {
- public:
-  SurfacePoint closestPoint(const Vec3& p, const Vec2*) const override {
-    SurfacePoint q;
-    q.x = Vec3(p.x(), p.y(), 0.0);
-    q.n = Vec3::UnitZ();
-    q.uv = Vec2(p.x(), p.y());
-    return q;
-  }
-  BoundingBox boundingBox() const override {
-    BoundingBox b;
-    b.extend(Vec3(0, 0, 0));
-    b.extend(Vec3(1, 1, 0));
-    return b;
-  }
-};
 
 double orient(const Vec2& a, const Vec2& b, const Vec2& c) {
   return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
