@@ -129,7 +129,11 @@ CurvePoint GmshCurve::closestPoint(const Vec3& p, const double* hint) const {
 
 GmshCurveSide::GmshCurveSide(int curveTag, int surfaceTag, int normalSign,
                              const PatchClearance* clearance)
-    : curve_(curveTag), surface_(surfaceTag), sign_(normalSign), clearance_(clearance) {}
+    : curve_(curveTag), surface_(surfaceTag), sign_(normalSign), clearance_(clearance) {
+  std::vector<double> tmin, tmax;
+  gmsh::model::getParametrizationBounds(1, curve_, tmin, tmax);
+  middle_ = 0.5 * (tmin[0] + tmax[0]);
+}
 
 double GmshCurveSide::clearance(const Vec3& x, const Vec3& n) const {
   return clearance_ ? clearance_->distance(curve_, x, n) : CurveSide::clearance(x, n);
@@ -158,11 +162,8 @@ Vec3 GmshCurveSide::normalAt(const CurvePoint& p) const {
   // a meridian, a cone's apex): the limit of the normal along the curve. A wrong
   // constant here would make the edge at the pole 6D-long however short it is,
   // and the curve stage would split it forever.
-  std::vector<double> tmin, tmax;
-  gmsh::model::getParametrizationBounds(1, curve_, tmin, tmax);
-  const double mid = 0.5 * (tmin[0] + tmax[0]);
   for (double eps : {1e-7, 1e-5, 1e-3, 1e-1})
-    if (normalAtT(p.t + eps * (mid - p.t), n)) return sign_ * n.normalized();
+    if (normalAtT(p.t + eps * (middle_ - p.t), n)) return sign_ * n.normalized();
   // No normal near p either: a conical point (Metric6D lifts it along each edge
   // with the other end's normal).
   return Vec3::Zero();

@@ -48,6 +48,7 @@ class GmshCurveSide : public CurveSide {
  private:
   int curve_, surface_, sign_;
   const PatchClearance* clearance_;
+  double middle_;  // the curve's middle parameter: where a pole's limit is sought
 };
 
 }  // namespace remesh6d
