@@ -66,11 +66,6 @@ double PatchRemesher::normalCos(Index a, Index b, Index c) const {
   return normalCos(va.x, va.uv, vb.x, vb.uv, vc.x, vc.uv);
 }
 
-bool PatchRemesher::isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
-                                 const Vec3& pc, const Vec2& uvc) const {
-  return normalCos(pa, uva, pb, uvb, pc, uvc) < cosInversion_;
-}
-
 double PatchRemesher::faceNormalCos(Index f) {
   if (static_cast<std::size_t>(f) < faceNormalCos_.size() && !std::isnan(faceNormalCos_[f]))
     return faceNormalCos_[f];

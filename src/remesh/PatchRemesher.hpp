@@ -36,8 +36,6 @@ class PatchRemesher {
   // the centroid are more than the threshold apart (degenerate faces count too);
   // cached until the face changes.
   bool isFaceInverted(Index f);
-  bool isInvertedAt(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
-                    const Vec3& pc, const Vec2& uvc) const;
   // Cosine of the angle between the face normal and the surface normal at the
   // closest point of the centroid (kDegenerateCos for a degenerate face): below
   // cos(threshold) the face is inverted.
