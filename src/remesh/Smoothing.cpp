@@ -67,7 +67,8 @@ bool PatchRemesher::smoothVertex(Index v) {
   double weight = 0.0;
   // Smallest angles as cosines: the worst is the largest cosine.
   double before = -1.0;
-  double shortest = INFINITY, longest = 0.0;  // squared 6D lengths of v's edges
+  // Squared 6D lengths of v's edges relative to their local targets.
+  double shortest = INFINITY, longest = 0.0;
   // Per face: the smallest angle's cosine, and the squared link side bc, which
   // the move does not change.
   double cosBefore[kRingCache], linkSide[kRingCache];
@@ -91,8 +92,9 @@ bool PatchRemesher::smoothVertex(Index v) {
       linkSide[k] = lbc;
     }
     ++k;
-    shortest = std::min(shortest, lvb);
-    longest = std::max(longest, lvb);
+    const double tvb = targetOf(v, b);
+    shortest = std::min(shortest, lvb / (tvb * tvb));
+    longest = std::max(longest, lvb / (tvb * tvb));
   });
   if (!(weight > 0.0)) return false;
   target /= weight;
@@ -126,19 +128,19 @@ bool PatchRemesher::smoothVertex(Index v) {
     after = std::max(after, cosine);
     if (k < kRingCache) cosAfter[k] = cosine;
     ++k;
-    shortestAfter = std::min(shortestAfter, lqb);
-    longestAfter = std::max(longestAfter, lqb);
+    const double tvb = targetOf(v, b);
+    shortestAfter = std::min(shortestAfter, lqb / (tvb * tvb));
+    longestAfter = std::max(longestAfter, lqb / (tvb * tvb));
   });
   if (before > cosHalfMinAngle_) {
     if (!(after < before)) return false;
   } else {
     // The sum of angles knows no size: the move may not push an edge of v out of
-    // [L/2, 1.5 L] (or further out), or the sizes SAMPLING and the collapses set
+    // [1/2, 3/2] of its local target (or further out), or the sizes SAMPLING and the collapses set
     // drift (without this, f4's flat-region triangles at L = 0.5 were 2.3 times
     // larger at s = 0.1 than at s = 25).
     if (!(after <= cosHalfMinAngle_)) return false;
-    if (longestAfter > std::max(longest, longLength_ * longLength_) ||
-        shortestAfter < std::min(shortest, shortLength_ * shortLength_))
+    if (longestAfter > std::max(longest, 2.25) || shortestAfter < std::min(shortest, 0.25))
       return false;
     // The acos last, as only a move passing the tests above needs the sums.
     double sumBefore = 0.0, sumAfter = 0.0;
