@@ -11,8 +11,9 @@
 // long as the previous sweep flipped something. Termination is not proven in the
 // paper, so a flip budget bounds every call; hitting it is counted.
 //
-// One addition to (b): the new edge may not be longer than both 1.5 L and the old
-// edge (see below), except at s = 0 on a flat quad, where the flip is Lawson's.
+// One addition to (b): the new edge may not be longer than both 1.5 times its local
+// target (1.5 L where the target is L) and the old edge (see below), except at
+// s = 0 on a flat quad, where the flip is Lawson's.
 //
 // One addition to (a): a face within a few degrees of the threshold counts as
 // inverted when the flip brings the pair's worse normal closer to the surface's.

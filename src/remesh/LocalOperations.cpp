@@ -154,25 +154,42 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   // face inverted already may be split into inverted faces, but not into worse
   // ones: splitting inverted faces at will spread them (m6_screw.step's thread,
   // surface 9: 850 inverted faces at the end, 3 with this rule).
+  // The new faces' normal cosines, kept for the cache: face (p, v, c) seen from
+  // v is (v, c, p), face (v, r, c) is (v, r, c); stored as (to, after-to, cos).
+  struct NewFace {
+    Index to, next;
+    double cos;
+  } newFaces[4];
+  int newCount = 0;
   const Index g = mesh_.opposite(h);
   for (const Index e : {h, g}) {
     if (e == TriMesh::kInvalid) continue;
     const double before = faceNormalCos(TriMesh::face(e));
-    const auto& p = mesh_.vertex(mesh_.from(e));
-    const auto& r = mesh_.vertex(mesh_.to(e));
-    const auto& c = mesh_.vertex(mesh_.from(TriMesh::prev(e)));
-    const double after = std::min(normalCos(p.x, p.uv, q.x, q.uv, c.x, c.uv),
-                                  normalCos(q.x, q.uv, r.x, r.uv, c.x, c.uv));
+    const Index ip = mesh_.from(e), ir = mesh_.to(e), ic = mesh_.from(TriMesh::prev(e));
+    const auto& p = mesh_.vertex(ip);
+    const auto& r = mesh_.vertex(ir);
+    const auto& c = mesh_.vertex(ic);
+    const double cosPqc = normalCos(p.x, p.uv, q.x, q.uv, c.x, c.uv);
+    const double cosQrc = normalCos(q.x, q.uv, r.x, r.uv, c.x, c.uv);
+    const double after = std::min(cosPqc, cosQrc);
     if (after < cosInversion_ && after < std::min(before, cosInversion_)) {
       ++stats_.splitRefusedInverted;
       return TriMesh::kInvalid;
     }
+    newFaces[newCount++] = {ic, ip, cosPqc};
+    newFaces[newCount++] = {ir, ic, cosQrc};
   }
   const Index v = mesh_.split(h, TriMesh::makeVertex(q.x, q.n, q.uv));
   if (v == TriMesh::kInvalid) return v;
   setSizeOfSplit(v);
   ++stats_.splits;
-  forgetFacesAround(v);
+  mesh_.forEachOutgoing(v, [&](Index e) {
+    const Index to = mesh_.to(e), next = mesh_.from(TriMesh::prev(e));
+    forgetFace(TriMesh::face(e));
+    for (int k = 0; k < newCount; ++k)
+      if (newFaces[k].to == to && newFaces[k].next == next)
+        rememberFace(TriMesh::face(e), newFaces[k].cos);
+  });
   pushLinkEdges(v);
   flipEdges();
   return v;
