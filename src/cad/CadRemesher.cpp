@@ -3,10 +3,8 @@
 #include <gmsh.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -15,8 +13,10 @@
 #include <thread>
 
 #include "cad/CadExtraction.hpp"
+#include "cad/CurveGrading.hpp"
 #include "cad/GmshCurve.hpp"
 #include "cad/GmshSession.hpp"
+#include "cad/ParallelFor.hpp"
 #include "cad/PatchClearance.hpp"
 #include "cad/PatchStage.hpp"
 #include "cad/Stitcher.hpp"
@@ -31,31 +31,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-// Runs fn(i) for i in [0, n) on `threads` threads. Work is handed out by an atomic
-// counter, results go to slots indexed by i, so the outcome does not depend on
-// the thread count. The exception of the lowest failing i is rethrown.
-template <class Fn>
-void parallelFor(std::size_t n, int threads, Fn&& fn) {
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
-      try {
-        fn(i);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  const int count = std::max(1, std::min<int>(threads, static_cast<int>(n)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < count; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
 }
 
 std::string fixed(double v, int digits = 2) {
@@ -200,29 +175,52 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   t = Clock::now();
   CurveTargets targets;
   {
-    std::vector<std::vector<CurveNode>> resampled(model.curves.size());
-    parallelFor(model.curves.size(), threads, [&](std::size_t i) {
-      const CadCurve& c = model.curves[i];
-      if (c.degenerate || c.nodes.size() < 2) return;
-      std::vector<CurveNode> nodes;
-      for (std::size_t k = 0; k < c.nodes.size(); ++k) nodes.push_back(CurveNode{c.x[k], c.t[k]});
-      std::vector<std::unique_ptr<GmshCurveSide>> sides;
-      std::vector<const CurveSide*> sidePtrs;
-      for (int s : c.surfaces)
-        if (const auto it = jobByTag.find(s); it != jobByTag.end()) {
-          sides.push_back(std::make_unique<GmshCurveSide>(c.tag, s, it->second->patch().normalSign,
-                                                          clearanceByTag[s]));
-          sidePtrs.push_back(sides.back().get());
+    // One pass over every curve: Gmsh's nodes (`from` empty) or an earlier
+    // pass's, with the graded sizes of each patch if any.
+    const auto resampleAll = [&](const std::vector<std::vector<CurveNode>>& from,
+                                 const std::map<int, GradedSizes>* graded) {
+      std::vector<std::vector<CurveNode>> resampled(model.curves.size());
+      parallelFor(model.curves.size(), threads, [&](std::size_t i) {
+        const CadCurve& c = model.curves[i];
+        if (c.degenerate || c.nodes.size() < 2) return;
+        std::vector<CurveNode> nodes;
+        if (from.empty())
+          for (std::size_t k = 0; k < c.nodes.size(); ++k)
+            nodes.push_back(CurveNode{c.x[k], c.t[k]});
+        else
+          nodes = from[i];
+        std::vector<std::unique_ptr<GmshCurveSide>> sides;
+        std::vector<const CurveSide*> sidePtrs;
+        for (int s : c.surfaces)
+          if (const auto it = jobByTag.find(s); it != jobByTag.end()) {
+            const GradedSizes* g = nullptr;
+            if (graded)
+              if (const auto gt = graded->find(s); gt != graded->end() && !gt->second.empty())
+                g = &gt->second;
+            sides.push_back(std::make_unique<GmshCurveSide>(
+                c.tag, s, it->second->patch().normalSign, clearanceByTag[s], g));
+            sidePtrs.push_back(sides.back().get());
+          }
+        // A free curve (no surface) keeps Gmsh's nodes: no normal to measure with.
+        if (sidePtrs.empty()) {
+          resampled[i] = std::move(nodes);
+          return;
         }
-      // A free curve (no surface) keeps Gmsh's nodes: no normal to measure with.
-      if (sidePtrs.empty()) {
-        resampled[i] = std::move(nodes);
-        return;
-      }
-      const GmshCurve curve(c);
-      resampled[i] = gmshCall("curve " + std::to_string(c.tag),
-                              [&] { return resampleCurve(curve, sidePtrs, nodes, used); });
-    });
+        const GmshCurve curve(c);
+        resampled[i] = gmshCall("curve " + std::to_string(c.tag),
+                                [&] { return resampleCurve(curve, sidePtrs, nodes, used); });
+      });
+      return resampled;
+    };
+    std::vector<std::vector<CurveNode>> resampled = resampleAll({}, nullptr);
+    // Second pass: each patch's short curve edges grade its other curves. A
+    // curve spaced by its own clearance alone (as1_tu_203: a square's sides at
+    // 7, around a hole spaced at 1.5 whose grading fills the square) has
+    // locked edges far longer than the patch's sizes beside them, and the
+    // triangles on them are needles.
+    const std::map<int, GradedSizes> graded =
+        curveGrading(model, jobByTag, resampled, used, threads);
+    resampled = resampleAll(resampled, &graded);
     long curveNodes = 0;
     // Two nodes at one place would be two Gmsh nodes at one place (gmsh -check:
     // "Vertex already exists"): drop the inner one of any zero-length edge.

@@ -128,8 +128,12 @@ CurvePoint GmshCurve::closestPoint(const Vec3& p, const double* hint) const {
 }
 
 GmshCurveSide::GmshCurveSide(int curveTag, int surfaceTag, int normalSign,
-                             const PatchClearance* clearance)
-    : curve_(curveTag), surface_(surfaceTag), sign_(normalSign), clearance_(clearance) {
+                             const PatchClearance* clearance, const GradedSizes* graded)
+    : curve_(curveTag),
+      surface_(surfaceTag),
+      sign_(normalSign),
+      clearance_(clearance),
+      graded_(graded) {
   std::vector<double> tmin, tmax;
   gmsh::model::getParametrizationBounds(1, curve_, tmin, tmax);
   middle_ = 0.5 * (tmin[0] + tmax[0]);
@@ -137,6 +141,10 @@ GmshCurveSide::GmshCurveSide(int curveTag, int surfaceTag, int normalSign,
 
 double GmshCurveSide::clearance(const Vec3& x, const Vec3& n) const {
   return clearance_ ? clearance_->distance(curve_, x, n) : CurveSide::clearance(x, n);
+}
+
+double GmshCurveSide::gradedSize(const Vec3& x, const Vec3& n, double upper) const {
+  return graded_ ? graded_->sizeAt(x, n, upper) : upper;
 }
 
 Vec3 GmshCurveSide::normalAt(const CurvePoint& p) const {

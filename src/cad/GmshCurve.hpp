@@ -6,6 +6,7 @@
 
 #include "cad/CadModelData.hpp"
 #include "geometry/Surface.hpp"
+#include "remesh/GradedSizes.hpp"
 #include "remesh/Remesher.hpp"
 
 namespace remesh6d {
@@ -41,13 +42,15 @@ class GmshCurve : public Curve {
 class GmshCurveSide : public CurveSide {
  public:
   GmshCurveSide(int curveTag, int surfaceTag, int normalSign,
-                const PatchClearance* clearance = nullptr);
+                const PatchClearance* clearance = nullptr, const GradedSizes* graded = nullptr);
   Vec3 normalAt(const CurvePoint& p) const override;
   double clearance(const Vec3& x, const Vec3& n) const override;
+  double gradedSize(const Vec3& x, const Vec3& n, double upper) const override;
 
  private:
   int curve_, surface_, sign_;
   const PatchClearance* clearance_;
+  const GradedSizes* graded_;
   double middle_;  // the curve's middle parameter: where a pole's limit is sought
 };
 

@@ -7,9 +7,7 @@ namespace remesh6d {
 
 namespace {
 
-// SizeField's gradation (0.3 per unit 6D distance) and the area of an
-// equilateral triangle of side 1.
-constexpr double kGradation = 0.3;
+// The area of an equilateral triangle of side 1.
 const double kUnitArea = std::sqrt(3.0) / 4.0;
 // Initial triangles (diagonal / 20) are split at most this many times (4^5
 // pieces): enough to follow the grading around a curve sampled at L / 24.
@@ -32,28 +30,17 @@ Vec3 meanNormal(const Vec3& a, const Vec3& b) {
 }  // namespace
 
 TriangleEstimate::TriangleEstimate(std::vector<Patch> patches, const RemeshOptions& options)
-    : patches_(std::move(patches)), metric_(options.normalWeight()), options_(options) {}
+    : patches_(std::move(patches)), options_(options) {}
 
-double TriangleEstimate::sizeAt(const std::vector<Active>& active, const Vec3& x, const Vec3& n,
-                                double L) const {
-  double best = L;
-  for (const Active& a : active) {
-    // The 3D distance is a lower bound of the 6D one: most sources stop here.
-    if (a.spacing + kGradation * (a.x - x).norm() >= best) continue;
-    best = std::min(best, a.spacing + kGradation * metric_.length(a.x, a.n, x, n));
-  }
-  return best;
-}
-
-double TriangleEstimate::integrate(const std::vector<Active>& active, const Vec3 (&x)[3],
+double TriangleEstimate::integrate(const GradedSizes& active, const Vec3 (&x)[3],
                                    const Vec3 (&n)[3], double area6, double L, int depth) const {
   const Vec3 c = (x[0] + x[1] + x[2]) / 3.0;
   const Vec3 nc = meanNormal(meanNormal(n[0], n[1]), n[2]);
-  const double size = sizeAt(active, c, nc, L);
+  const double size = active.sizeAt(c, nc, L);
   const double diameter =
       std::max({(x[0] - x[1]).norm(), (x[1] - x[2]).norm(), (x[2] - x[0]).norm()});
   // A piece twice the local size is fine for a count: the size varies
-  // slowly (kGradation) across it.
+  // slowly (kSizeGradation) across it.
   if (depth >= kMaxDepth || diameter <= 2.0 * size || active.empty())
     return area6 / (kUnitArea * size * size);
   // Four pieces by the edge midpoints, a quarter of the 6D area each.
@@ -74,9 +61,8 @@ double TriangleEstimate::count(double L) const {
   at.targetLength = L;
   const double floor = at.sizeFloor();
   double total = 0.0;
-  std::vector<Active> active;
   for (const Patch& p : patches_) {
-    active.clear();
+    GradedSizes active(options_.normalWeight());
     double edges = 0.0;
     for (std::size_t i = 0; i < p.sources.size(); ++i) {
       const Source& s = p.sources[i];
@@ -90,7 +76,7 @@ double TriangleEstimate::count(double L) const {
           s.longestStep > 0 ? std::max(target * s.step / s.longestStep, options_.minEdgeLength) : L;
       // Every fourth sample as a size source: 16 a curve follow the spacing
       // closely enough for a count, at a quarter of the cost.
-      if (spacing < 0.5 * L && i % 4 == 0) active.push_back(Active{s.x, s.n, spacing});
+      if (spacing < 0.5 * L && i % 4 == 0) active.add(s.x, s.n, spacing);
     }
     double area = 0.0;
     for (const Triangle& t : p.triangles) area += integrate(active, t.x, t.n, t.area6, L, 0);

@@ -3,7 +3,7 @@
 // of an equilateral triangle of the local target. The target is L, except near
 // curves that the curve stage samples finer (twice a thin patch's clearance, not
 // below the floor L / 8; a CAD curve shorter than its spacing is one short
-// edge) and graded away from them as SizeField grades (kGradation per unit of
+// edge) and graded away from them as SizeField grades (kSizeGradation per unit of
 // 6D distance). Without it, block.stp (533 faces, many of them thin) gave 152k
 // triangles for 20k asked.
 #pragma once
@@ -12,6 +12,7 @@
 
 #include "geometry/Vec.hpp"
 #include "metric/Metric6D.hpp"
+#include "remesh/GradedSizes.hpp"
 #include "remesh/RemeshOptions.hpp"
 
 namespace remesh6d {
@@ -50,16 +51,11 @@ class TriangleEstimate {
   double targetLengthFor(double triangles, double plain) const;
 
  private:
-  struct Active {  // a source whose spacing is below L / 2 (SizeField's rule)
-    Vec3 x, n;
-    double spacing;
-  };
-  double sizeAt(const std::vector<Active>& active, const Vec3& x, const Vec3& n, double L) const;
-  double integrate(const std::vector<Active>& active, const Vec3 (&x)[3], const Vec3 (&n)[3],
-                   double area6, double L, int depth) const;
+  // `active`: the sources whose spacing is below L / 2 (SizeField's rule).
+  double integrate(const GradedSizes& active, const Vec3 (&x)[3], const Vec3 (&n)[3], double area6,
+                   double L, int depth) const;
 
   std::vector<Patch> patches_;
-  Metric6D metric_;
   RemeshOptions options_;
 };
 

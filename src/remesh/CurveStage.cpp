@@ -10,65 +10,81 @@ namespace remesh6d {
 
 namespace {
 
-// 6D length of a curve edge: the largest over the patches along the curve.
+// The 6D lengths of a curve edge, one per patch along the curve (each side has
+// its own normal), and each side's local target at a node.
 class CurveMetric {
  public:
-  CurveMetric(const Curve& curve, const std::vector<const CurveSide*>& sides, double weight)
-      : curve_(curve), sides_(sides), metric_(weight) {}
+  CurveMetric(const Curve& curve, const std::vector<const CurveSide*>& sides,
+              const RemeshOptions& options)
+      : curve_(curve),
+        sides_(sides),
+        metric_(options.normalWeight()),
+        targetLength_(options.targetLength),
+        floor_(options.sizeFloor()) {}
 
-  // Normals of every side at a node, appended to `out`.
-  void normals(const CurveNode& node, std::vector<Vec3>& out) const {
+  std::size_t numSides() const { return std::max<std::size_t>(1, sides_.size()); }
+
+  // Appends, per side, the normal and the local target at `node`: L, or twice
+  // that side's clearance. Across a strip of width w, curve edges of length d
+  // make triangles whose smallest angle is about atan(2 w / d): d <= 1.5 * 2 w
+  // (the longest edge the split rule leaves) keeps it above 33 degrees, above
+  // theta_min. Or the side's graded size, where its other curves are finer.
+  void describe(const CurveNode& node, std::vector<Vec3>& normals,
+                std::vector<double>& targets) const {
+    if (sides_.empty()) {
+      normals.push_back(Vec3::Zero());
+      targets.push_back(targetLength_);
+      return;
+    }
     CurvePoint p = curve_.evaluate(node.t);
     p.x = node.x;
-    for (const CurveSide* side : sides_) out.push_back(side->normalAt(p));
+    for (const CurveSide* side : sides_) {
+      const Vec3 n = side->normalAt(p);
+      normals.push_back(n);
+      targets.push_back(
+          side->gradedSize(node.x, n, std::min(targetLength_, 2.0 * side->clearance(node.x, n))));
+    }
   }
-  double length(const CurveNode& a, const Vec3* na, const CurveNode& b, const Vec3* nb) const {
-    if (sides_.empty()) return (a.x - b.x).norm();
-    double l = 0.0;
+
+  // How long the edge a-b is for the side that finds it longest: its 6D length
+  // with that side's normals over that side's target (the smaller of the ends',
+  // not below the floor: a gap much narrower than L between two curves is a
+  // modelling detail, fridge_opened's hinges are curves 0.005 apart against
+  // L = 5.2, and following it costs hundreds of thousands of triangles; like
+  // Gmsh's Mesh.MeshSizeMin, the spacing stops there). A side's own ratio: a
+  // plane beside a small cylinder needs its edges short for the cylinder's
+  // normals, not for its own target, which would make them shorter still.
+  double ratio(const CurveNode& a, const Vec3* na, const double* ta, const CurveNode& b,
+               const Vec3* nb, const double* tb) const {
+    if (sides_.empty()) return (a.x - b.x).norm() / std::max(std::min(ta[0], tb[0]), floor_);
+    double r = 0.0;
     for (std::size_t s = 0; s < sides_.size(); ++s)
-      l = std::max(l, metric_.length(a.x, na[s], b.x, nb[s]));
-    return l;
+      r = std::max(
+          r, metric_.length(a.x, na[s], b.x, nb[s]) / std::max(std::min(ta[s], tb[s]), floor_));
+    return r;
   }
-  // The local target at a node: L, or twice the narrowest clearance of its
-  // sides. Across a strip of width w, curve edges of length d make triangles
-  // whose smallest angle is about atan(2 w / d): d <= 1.5 * 2 w (the longest
-  // edge the split rule leaves) keeps it above 33 degrees, above theta_min.
-  double target(const CurveNode& node, const Vec3* n, double targetLength) const {
-    double t = targetLength;
-    for (std::size_t s = 0; s < sides_.size(); ++s)
-      t = std::min(t, 2.0 * sides_[s]->clearance(node.x, n[s]));
-    return t;
-  }
-  std::size_t numSides() const { return std::max<std::size_t>(1, sides_.size()); }
 
  private:
   const Curve& curve_;
   const std::vector<const CurveSide*>& sides_;
   Metric6D metric_;
+  double targetLength_, floor_;
 };
 
 }  // namespace
 
 std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const CurveSide*>& sides,
                                      std::vector<CurveNode> nodes, const RemeshOptions& options) {
-  const CurveMetric metric(curve, sides, options.normalWeight());
+  const CurveMetric metric(curve, sides, options);
   const std::size_t ns = metric.numSides();
-  // Per node: the normal of every side, then the local target length.
+  // Per node and side: the normal, and the local target.
   std::vector<Vec3> normals;
   std::vector<double> targets;
-  const auto describe = [&](const CurveNode& node, std::vector<Vec3>& n, std::vector<double>& t) {
-    metric.normals(node, n);
-    if (sides.empty()) n.push_back(Vec3::Zero());
-    t.push_back(metric.target(node, &n[n.size() - ns], options.targetLength));
+  for (const CurveNode& node : nodes) metric.describe(node, normals, targets);
+  const auto ratio = [&](const std::vector<CurveNode>& at, const std::vector<Vec3>& n,
+                         const std::vector<double>& t, std::size_t i, std::size_t j) {
+    return metric.ratio(at[i], &n[i * ns], &t[i * ns], at[j], &n[j * ns], &t[j * ns]);
   };
-  for (const CurveNode& node : nodes) describe(node, normals, targets);
-  // Not below L / 8: a gap much narrower than L between two curves is a
-  // modelling detail (fridge_opened's hinges: curves 0.005 apart against
-  // L = 5.2) and following it costs hundreds of thousands of triangles; like
-  // Gmsh's Mesh.MeshSizeMin, the spacing stops there. Never below the smallest
-  // edge the patches may make either.
-  const double floor = options.sizeFloor();
-  const auto edgeTarget = [&](double a, double b) { return std::max(std::min(a, b), floor); };
 
   // Split: every edge longer than 1.5 times its target at the curve point
   // closest to its midpoint.
@@ -76,10 +92,9 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
     changed = false;
     std::vector<CurveNode> out{nodes.front()};
     std::vector<Vec3> outNormals(normals.begin(), normals.begin() + ns);
-    std::vector<double> outTargets{targets.front()};
+    std::vector<double> outTargets(targets.begin(), targets.begin() + ns);
     for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
-      if (metric.length(nodes[i], &normals[i * ns], nodes[i + 1], &normals[(i + 1) * ns]) >
-          1.5 * edgeTarget(targets[i], targets[i + 1])) {
+      if (ratio(nodes, normals, targets, i, i + 1) > 1.5) {
         const double hint = 0.5 * (nodes[i].t + nodes[i + 1].t);
         const CurvePoint p = curve.closestPoint(0.5 * (nodes[i].x + nodes[i + 1].x), &hint);
         // Keep the parameter strictly between its neighbours (a closest point can
@@ -94,14 +109,15 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
         if (hi - lo > 1e-14 * std::max(1.0, std::abs(hi)) &&
             (nodes[i + 1].x - nodes[i].x).norm() >= 2.0 * options.minEdgeLength) {
           out.push_back(mid);
-          describe(mid, outNormals, outTargets);
+          metric.describe(mid, outNormals, outTargets);
           changed = true;
         }
       }
       out.push_back(nodes[i + 1]);
       outNormals.insert(outNormals.end(), normals.begin() + (i + 1) * ns,
                         normals.begin() + (i + 2) * ns);
-      outTargets.push_back(targets[i + 1]);
+      outTargets.insert(outTargets.end(), targets.begin() + (i + 1) * ns,
+                        targets.begin() + (i + 2) * ns);
     }
     nodes.swap(out);
     normals.swap(outNormals);
@@ -113,20 +129,14 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t i = 1; i + 1 < nodes.size(); ++i) {
-      const Vec3* nPrev = &normals[(i - 1) * ns];
-      const Vec3* nHere = &normals[i * ns];
-      const Vec3* nNext = &normals[(i + 1) * ns];
-      const bool shortSide = metric.length(nodes[i - 1], nPrev, nodes[i], nHere) <
-                                 0.5 * edgeTarget(targets[i - 1], targets[i]) ||
-                             metric.length(nodes[i], nHere, nodes[i + 1], nNext) <
-                                 0.5 * edgeTarget(targets[i], targets[i + 1]);
-      if (!shortSide || metric.length(nodes[i - 1], nPrev, nodes[i + 1], nNext) >
-                            1.5 * edgeTarget(targets[i - 1], targets[i + 1]))
-        continue;
+      const bool shortSide = ratio(nodes, normals, targets, i - 1, i) < 0.5 ||
+                             ratio(nodes, normals, targets, i, i + 1) < 0.5;
+      if (!shortSide || ratio(nodes, normals, targets, i - 1, i + 1) > 1.5) continue;
       nodes.erase(nodes.begin() + static_cast<std::ptrdiff_t>(i));
       normals.erase(normals.begin() + static_cast<std::ptrdiff_t>(i * ns),
                     normals.begin() + static_cast<std::ptrdiff_t>((i + 1) * ns));
-      targets.erase(targets.begin() + static_cast<std::ptrdiff_t>(i));
+      targets.erase(targets.begin() + static_cast<std::ptrdiff_t>(i * ns),
+                    targets.begin() + static_cast<std::ptrdiff_t>((i + 1) * ns));
       changed = true;
     }
   }
@@ -178,6 +188,19 @@ std::vector<TriMesh::Index> conformChain(TriMesh& mesh, const Surface& surface,
     const TriMesh::Index h = mesh.findHalfedge(a, b);
     return h != TriMesh::kInvalid ? h : mesh.findHalfedge(b, a);
   };
+  auto isTarget = [&](double t) {
+    return std::any_of(target.begin(), target.end(),
+                       [&](const CurveNode& n) { return std::abs(n.t - t) <= tol; });
+  };
+  // A target a hair from an old chain node (CadRemesher keeps a node one patch
+  // could not remove in place of a resampled one nearby, and the other patch
+  // has that resampled one): the old node moves there. Splitting beside it and
+  // collapsing it over a hair-thin edge can both be refused, and two patches
+  // would then trade their nodes forever (block.stp, curve 438).
+  double chainLength = 0.0;
+  for (std::size_t i = 0; i + 1 < chain.size(); ++i)
+    chainLength += (mesh.position(chain[i + 1]) - mesh.position(chain[i])).norm();
+  const double hair = 1e-7 * chainLength;
 
   // 1. Insert the target nodes that the chain lacks.
   for (std::size_t k = 1; k + 1 < target.size(); ++k) {
@@ -187,6 +210,19 @@ std::vector<TriMesh::Index> conformChain(TriMesh& mesh, const Surface& surface,
       const double hi = std::max(chainT[i], chainT[i + 1]);
       if (std::abs(t - chainT[i]) <= tol || std::abs(t - chainT[i + 1]) <= tol) break;
       if (!(t > lo && t < hi)) continue;
+      bool moved = false;
+      for (const std::size_t j : {i, i + 1}) {
+        if (j == 0 || j + 1 == chain.size() || isTarget(chainT[j]) ||
+            (mesh.position(chain[j]) - target[k].x).norm() > hair)
+          continue;
+        const Vec2 hint = mesh.vertex(chain[j]).uv;
+        const SurfacePoint q = surface.closestPoint(target[k].x, &hint);
+        mesh.move(chain[j], target[k].x, q.n, q.uv);
+        chainT[j] = t;
+        moved = true;
+        break;
+      }
+      if (moved) break;
       TriMesh::Index h = edgeBetween(chain[i], chain[i + 1]);
       if (h == TriMesh::kInvalid) break;
       const auto& va = mesh.vertex(chain[i]);
@@ -204,10 +240,6 @@ std::vector<TriMesh::Index> conformChain(TriMesh& mesh, const Surface& surface,
   }
 
   // 2. Remove the old nodes that are not targets, onto a chain neighbour.
-  auto isTarget = [&](double t) {
-    return std::any_of(target.begin(), target.end(),
-                       [&](const CurveNode& n) { return std::abs(n.t - t) <= tol; });
-  };
   for (std::size_t i = 1; i + 1 < chain.size();) {
     if (isTarget(chainT[i])) {
       ++i;

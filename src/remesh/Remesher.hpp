@@ -38,12 +38,18 @@ class CurveSide {
   virtual double clearance(const Vec3& /*x*/, const Vec3& /*n*/) const {
     return std::numeric_limits<double>::infinity();
   }
+  // The size this side's other boundary curves ask for at x, graded from their
+  // short edges (GradedSizes), at most `upper`.
+  virtual double gradedSize(const Vec3& /*x*/, const Vec3& /*n*/, double upper) const {
+    return upper;
+  }
 };
 
 // The curve stage: resamples the chain `nodes` (first and last kept: they are
 // corners) so that its 6D edge lengths are near the local target, L or the
 // clearance of a side where that is smaller (a patch narrower than L between
-// two curves has good triangles only with edges as short as it is wide): edges
+// two curves has good triangles only with edges as short as it is wide), or a
+// side's graded size where that is smaller still: edges
 // longer than 1.5 times the target are split at the curve point closest to
 // their midpoint, then interior nodes next to an edge shorter than half of it
 // are dropped where the merged edge is not long. The 6D length of an edge is

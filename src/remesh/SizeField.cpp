@@ -1,7 +1,7 @@
 // The local target length of the patch stage. L everywhere, except next to
 // feature curves whose edges are shorter than L / 2 (a narrow neighbour set
 // their spacing, see resampleCurve): there the target is that edge length,
-// growing away from the curve by kGradation per unit of 6D distance, as MMG's
+// growing away from the curve by kSizeGradation per unit of 6D distance, as MMG's
 // hgrad or Gmsh's extension of boundary sizes. Without it a patch goes from
 // 0.1 L edges on its boundary to L edges one triangle in, and the triangles
 // along the boundary are caps and needles (a 0.05-thick plate: 58% of the top's
@@ -10,12 +10,12 @@
 #include <functional>
 #include <queue>
 
+#include "remesh/GradedSizes.hpp"
 #include "remesh/PatchRemesher.hpp"
 
 namespace remesh6d {
 
 namespace {
-constexpr double kGradation = 0.3;
 // 1.5 / 0.5: the longest edge SAMPLING leaves over the shortest OPTIMIZING keeps.
 constexpr double kLockedRatio = 3.0;
 }  // namespace
@@ -66,14 +66,14 @@ void PatchRemesher::initSizes() {
       }
     }
   });
-  // Dijkstra over the edges: size(w) <= size(v) + kGradation |vw|.
+  // Dijkstra over the edges: size(w) <= size(v) + kSizeGradation |vw|.
   while (!front.empty()) {
     const auto [s, v] = front.top();
     front.pop();
     if (s > size_[v]) continue;
     mesh_.forEachOutgoing(v, [&](Index h) {
       const Index w = mesh_.to(h);
-      const double candidate = s + kGradation * length(v, w);
+      const double candidate = s + kSizeGradation * length(v, w);
       if (candidate < size_[w]) {
         size_[w] = candidate;
         front.emplace(candidate, w);
@@ -93,7 +93,7 @@ void PatchRemesher::setSizeOfSplit(Index v) {
   double s = options_.targetLength;
   mesh_.forEachOutgoing(v, [&](Index h) {
     const Index w = mesh_.to(h);
-    s = std::min(s, size_[w] + kGradation * length(v, w));
+    s = std::min(s, size_[w] + kSizeGradation * length(v, w));
   });
   size_[v] = s;
 }
