@@ -30,14 +30,14 @@ PatchClearance::PatchClearance(const CadPatch& patch, const CadModelData& model,
   for (const CadCurve& c : model.curves) {
     if (c.degenerate || c.nodes.size() < 2) continue;
     if (std::find(patch.curves.begin(), patch.curves.end(), c.tag) == patch.curves.end()) continue;
-    // The patch normal at the initial chain nodes, interpolated in t between them.
-    std::vector<Vec3> chainN;
+    // The patch's (u, v) at the initial chain nodes: the hints of the samples.
+    std::vector<Vec2> chainUV;
     for (std::size_t id : c.nodes) {
       const auto it = uvOf.find(id);
       if (it == uvOf.end()) break;
-      chainN.push_back(surface.evaluate(it->second).n);
+      chainUV.push_back(it->second);
     }
-    if (chainN.size() != c.nodes.size()) continue;
+    if (chainUV.size() != c.nodes.size()) continue;
     Polyline line;
     line.tag = c.tag;
     line.begin = c.beginPoint;
@@ -50,12 +50,17 @@ PatchClearance::PatchClearance(const CadPatch& patch, const CadModelData& model,
       while (k + 2 < c.t.size() && c.t[k + 1] < t) ++k;
       const double span = c.t[k + 1] - c.t[k];
       const double w = span > 0 ? std::clamp((t - c.t[k]) / span, 0.0, 1.0) : 0.0;
-      Vec3 n = (1 - w) * chainN[k] + w * chainN[k + 1];
-      // A conical point keeps its zero normal; elsewhere the blend is unit.
-      n = n.norm() > 1e-12 ? Vec3(n.normalized()) : Vec3::Zero();
-      line.x.push_back(curve.evaluate(t).x);
+      // The patch's own normal at the sample, projected from the blend of its
+      // chain neighbours' (u, v). Blending their normals instead was off by
+      // tens of degrees between the few initial nodes of a small hole's rim
+      // (a hexagon), and a 45-degree chamfer of block.stp, 0.71 wide in 6D,
+      // had clearances of up to 3.5: edges 4.5 long along it, all needles.
+      const Vec3 x = curve.evaluate(t).x;
+      const Vec2 hint = surface.blendParameters(chainUV[k], chainUV[k + 1], w);
+      const Vec3 n = surface.closestPoint(x, &hint).n;
+      line.x.push_back(x);
       line.n.push_back(n);
-      line.box.extend(line.x.back());
+      line.box.extend(x);
     }
     curves_.push_back(std::move(line));
   }
