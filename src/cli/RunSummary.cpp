@@ -50,6 +50,7 @@ void printSummary(std::ostream& out, const RunSummary& s) {
     total += t;
   }
   out << " total " << total << " s\n";
+  for (const std::string& w : s.warnings) out << "Warning : " << w << "\n";
   for (const std::string& d : s.degraded) out << "Warning : " << d << "\n";
   out.unsetf(std::ios::floatfield);
 }
@@ -96,7 +97,17 @@ void writeJsonReport(const std::string& file, const std::string& path, const Run
     f << "  \"seconds\": {";
     for (std::size_t i = 0; i < s.phaseSeconds.size(); ++i)
       f << (i ? ", " : "") << "\"" << s.phaseSeconds[i].first << "\": " << s.phaseSeconds[i].second;
-    f << "},\n  \"quality_reached\": " << (s.qualityReached ? "true" : "false") << "\n}\n";
+    f << "},\n  \"quality_reached\": " << (s.qualityReached ? "true" : "false") << ",\n";
+    const auto strings = [&](const char* name, const std::vector<std::string>& list) {
+      f << "  \"" << name << "\": [";
+      for (std::size_t i = 0; i < list.size(); ++i)
+        f << (i ? ", " : "") << "\"" << jsonEscape(list[i]) << "\"";
+      f << "]";
+    };
+    strings("below_quality", s.degraded);
+    f << ",\n";
+    strings("warnings", s.warnings);
+    f << "\n}\n";
     if (!f) throw std::runtime_error(path + ": cannot write the report");
   }
 }

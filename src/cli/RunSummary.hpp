@@ -23,6 +23,7 @@ struct RunSummary {
   std::vector<std::pair<std::string, double>> phaseSeconds;  // in run order
   bool qualityReached = true;
   std::vector<std::string> degraded;  // one line per patch (or surface) below the quality asked
+  std::vector<std::string> warnings;  // anything else the user should know, one line each
 };
 
 void printSummary(std::ostream& out, const RunSummary& s);

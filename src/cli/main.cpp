@@ -146,6 +146,16 @@ int runCad(const CommandLine& cl) {
                   p.quality.inverted);
     s.degraded.push_back("surface " + std::to_string(p.tag) + ": below the quality asked" + why);
   }
+  // The count is foreseen, not imposed: the curve network, thin faces and the
+  // grading around short curves set a least count that a larger L does not
+  // lower without leaving faces below the quality asked (docs/method.md).
+  const long asked = cl.targetTriangles;
+  if (asked > 0 && !(cl.size > 0.0) && !(cl.relativeSize > 0.0) &&
+      (2 * r.triangles > 3 * asked || 3 * r.triangles < 2 * asked))
+    s.warnings.push_back(std::to_string(r.triangles) + " triangles for --target-triangles " +
+                         std::to_string(asked) +
+                         ": the model's curves, thin faces and short curves set the count at "
+                         "this quality; --size L imposes L");
   s.qualityReached = r.degraded.empty();
   if (cl.verbosity >= 1) printSummary(std::cout, s);
   commitReport(report, cl, s);

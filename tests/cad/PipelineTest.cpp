@@ -254,11 +254,25 @@ TEST_CASE("pipeline: a plate thinner than L: close curve nodes on its sides, gra
 // Issue 3, item 8 on the fast models of cad_inputs (the big ones are in
 // docs/cad_models.md): mesh on every entity, nodes on their entities, curves
 // as chains, closed solids watertight, no inverted triangle.
-TEST_CASE("pipeline: every fast model of cad_inputs, entity by entity") {
+namespace {
+
+// Every model of cad_inputs/ (the big ones take 0.5 to 10 s each at this size).
+const char* const kModels[] = {"filleted_box.brep",  "cylinder_small_fillet.brep",
+                               "torus.brep",         "bspline_patch.brep",
+                               "cube_cylinder.step", "sphere_rhino.igs",
+                               "cone.brep",          "cyl_seam_loop.brep",
+                               "torus.stp",          "screw.step",
+                               "as1_tu_203.stp",     "block.stp",
+                               "capot.brep",         "crankarm.brep",
+                               "fridge_opened.brep", "hammer.iges",
+                               "m6_screw.step",      "mambo_s34.step",
+                               "pump_carter.stp",    "t20_data.step"};
+
+}  // namespace
+
+TEST_CASE("pipeline: every model of cad_inputs, entity by entity") {
   const fs::path dir = test::scratchDir("pipeline_models");
-  for (const char* model : {"filleted_box.brep", "cylinder_small_fillet.brep", "torus.brep",
-                            "bspline_patch.brep", "cube_cylinder.step", "sphere_rhino.igs",
-                            "cone.brep", "cyl_seam_loop.brep", "torus.stp", "screw.step"}) {
+  for (const char* model : kModels) {
     const std::string name = model;
     CAPTURE(name);
     GmshSession session(0);

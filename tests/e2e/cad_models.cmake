@@ -1,10 +1,9 @@
-# The CAD path of remesh6d on the fast models of cad_inputs/: exit status 0 (1 is
+# The CAD path of remesh6d on every model of cad_inputs/: exit status 0 (1 is
 # accepted, with a warning, only for the models listed in `degraded`: a mesh was
-# written but some patch is below the quality asked; docs/results.md says which
-# patch and why), the output opens in Gmsh without errors and carries the
+# written but some patch is below the quality asked; docs/cad_models.md says which
+# patches and why), the output opens in Gmsh without errors and carries the
 # "min 6D angle" view, no temporary file is left, and 1 and 2 threads give the
-# same bytes. The big models (block.stp, as1_tu_203.stp, pump_carter.stp,
-# hammer.iges, ...) are left to the benchmark to keep this test fast.
+# same bytes.
 # Run by CTest with -DREMESH6D=... -DSOURCE_DIR=... -DWORK_DIR=...
 cmake_minimum_required(VERSION 3.18)
 
@@ -17,10 +16,15 @@ endif()
 
 set(models
   filleted_box.brep cylinder_small_fillet.brep torus.brep bspline_patch.brep
-  cube_cylinder.step sphere_rhino.igs cone.brep cyl_seam_loop.brep torus.stp screw.step)
-# Below the quality asked at this size (measured): screw.step's thread faces
-# (surfaces 2 and 3: 96.2% and 94.6% of their triangles >= 15 degrees).
-set(degraded screw.step)
+  cube_cylinder.step sphere_rhino.igs cone.brep cyl_seam_loop.brep torus.stp screw.step
+  as1_tu_203.stp block.stp capot.brep crankarm.brep fridge_opened.brep hammer.iges
+  m6_screw.step mambo_s34.step pump_carter.stp t20_data.step)
+# Below the quality asked at this size (measured at --relative-size 0.05 with the
+# commit that added them here; the open gaps of docs/cad_models.md): small strongly
+# curved fillets, cusps, faces narrower than L / 8, and a few patches with one to
+# three bad triangles.
+set(degraded block.stp capot.brep crankarm.brep fridge_opened.brep hammer.iges m6_screw.step
+  mambo_s34.step pump_carter.stp t20_data.step)
 set(failures 0)
 
 foreach(model ${models})
@@ -49,7 +53,26 @@ foreach(model ${models})
     endif()
     execute_process(COMMAND "${GMSH}" "${out}" -check RESULT_VARIABLE grc
       OUTPUT_VARIABLE gout ERROR_VARIABLE gerr TIMEOUT 120)
-    if(NOT grc EQUAL 0 OR gerr MATCHES "Error")
+    # Duplicate nodes and elements where the input itself has coincident
+    # entities that it does not share (as1_tu_203's assembly, fridge_opened's
+    # touching parts): Gmsh's own mesh of the model has them too, and only then
+    # are ours accepted. Any other error fails.
+    string(REGEX REPLACE "Error[^\n]*duplicate[^\n]*" "" otherErrors "${gerr}")
+    set(accepted FALSE)
+    if(NOT otherErrors STREQUAL gerr)
+      execute_process(COMMAND "${GMSH}" "${SOURCE_DIR}/cad_inputs/${model}" -2
+          -o "${WORK_DIR}/${stem}_gmsh.msh" RESULT_VARIABLE orc OUTPUT_QUIET ERROR_QUIET
+          TIMEOUT 300)
+      execute_process(COMMAND "${GMSH}" "${WORK_DIR}/${stem}_gmsh.msh" -check
+          OUTPUT_QUIET ERROR_VARIABLE ownErr TIMEOUT 120)
+      if(orc EQUAL 0 AND ownErr MATCHES "Error[^\n]*duplicate")
+        message(STATUS "${model}: duplicate nodes or elements, as in Gmsh's own mesh of it")
+        set(accepted TRUE)  # gmsh -check then exits 1
+      else()
+        set(otherErrors "${gerr}")
+      endif()
+    endif()
+    if(otherErrors MATCHES "Error" OR (NOT grc EQUAL 0 AND NOT accepted))
       list(APPEND problems "gmsh -check: ${gerr}")
     endif()
   endif()
