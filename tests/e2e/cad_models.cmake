@@ -2,8 +2,8 @@
 # accepted, with a warning, only for the models listed in `degraded`: a mesh was
 # written but some patch is below the quality asked; docs/cad_models.md says which
 # patches and why), the output opens in Gmsh without errors and carries the
-# "min 6D angle" view, no temporary file is left, and 1 and 2 threads give the
-# same bytes.
+# "min 6D angle" view, no temporary file is left, 1 and 2 threads give the same
+# bytes, and --volume puts tetrahedra in every volume.
 # Run by CTest with -DREMESH6D=... -DSOURCE_DIR=... -DWORK_DIR=...
 cmake_minimum_required(VERSION 3.18)
 
@@ -25,6 +25,13 @@ set(models
 # three bad triangles.
 set(degraded block.stp capot.brep crankarm.brep fridge_opened.brep hammer.iges m6_screw.step
   mambo_s34.step pump_carter.stp t20_data.step)
+# --volume fails (measured): Gmsh's own volume mesh fails on as1_tu_203 (no
+# elements in volume 3) and fridge_opened (overlapping facets) too; on block.stp
+# and pump_carter.stp ours fails where Gmsh's own succeeds: our surface mesh
+# crosses itself (needles along small fillets' curves, docs/cad_models.md); on
+# mambo_s34.step Gmsh's 3D mesher does not finish within 120 s on ours (0.6 s on
+# its own surface mesh).
+set(volumeFails as1_tu_203.stp fridge_opened.brep block.stp pump_carter.stp mambo_s34.step)
 set(failures 0)
 
 foreach(model ${models})
@@ -76,6 +83,42 @@ foreach(model ${models})
       list(APPEND problems "gmsh -check: ${gerr}")
     endif()
   endif()
+  # Same bytes on one thread as on two.
+  execute_process(COMMAND "${REMESH6D}" "${SOURCE_DIR}/cad_inputs/${model}"
+      -o "${WORK_DIR}/${stem}_1.msh" --relative-size 0.05 --threads 1 -v 0 TIMEOUT 300)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${out}" "${WORK_DIR}/${stem}_1.msh"
+    RESULT_VARIABLE differ)
+  if(NOT differ EQUAL 0)
+    list(APPEND problems "1 and 2 threads give different files")
+  endif()
+  # --volume: a tetrahedron block (MSH element type 4) on every volume of the model.
+  file(STRINGS "${out}" counts LIMIT_COUNT 1 REGEX "^[0-9]+ [0-9]+ [0-9]+ [0-9]+$")
+  string(REGEX REPLACE "^.* ([0-9]+)$" "\\1" volumes "${counts}")
+  list(FIND volumeFails "${model}" knownVolume)
+  set(volumeTimeout 120)
+  if(knownVolume GREATER -1)
+    set(volumeTimeout 30)  # a known hang need not cost two minutes of every run
+  endif()
+  execute_process(COMMAND "${REMESH6D}" "${SOURCE_DIR}/cad_inputs/${model}"
+      -o "${WORK_DIR}/${stem}_vol.msh" --relative-size 0.05 --volume -v 0
+    RESULT_VARIABLE vrc ERROR_VARIABLE verr TIMEOUT ${volumeTimeout})
+  set(tetBlocks "")
+  if(EXISTS "${WORK_DIR}/${stem}_vol.msh")
+    file(STRINGS "${WORK_DIR}/${stem}_vol.msh" tetBlocks REGEX "^3 [0-9]+ 4 [0-9]+$")
+    # The $Entities header of a model with 3 points and 4 surfaces looks like one.
+    if(tetBlocks)
+      list(GET tetBlocks 0 first)
+      if(first STREQUAL counts)
+        list(REMOVE_AT tetBlocks 0)
+      endif()
+    endif()
+  endif()
+  list(LENGTH tetBlocks tetVolumes)
+  if(knownVolume GREATER -1 AND (vrc STREQUAL "2" OR vrc MATCHES "timeout"))
+    message(WARNING "${model}: --volume failed (known): ${verr}")
+  elseif(NOT (vrc STREQUAL "0" OR vrc STREQUAL "1") OR NOT tetVolumes EQUAL volumes)
+    list(APPEND problems "--volume: exit '${vrc}', ${tetVolumes} of ${volumes} volumes meshed ${verr}")
+  endif()
   file(GLOB partial "${WORK_DIR}/.*part*")
   if(partial)
     list(APPEND problems "temporary file left behind")
@@ -87,29 +130,6 @@ foreach(model ${models})
     message(STATUS "${model}: ok")
   endif()
 endforeach()
-
-# Same bytes whatever the thread count (multi-patch, multi-solid model).
-foreach(threads 1 2)
-  execute_process(COMMAND "${REMESH6D}" "${SOURCE_DIR}/cad_inputs/cube_cylinder.step"
-      -o "${WORK_DIR}/threads${threads}.msh" --relative-size 0.05 --threads ${threads} -v 0
-    RESULT_VARIABLE rc TIMEOUT 300)
-endforeach()
-execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files
-    "${WORK_DIR}/threads1.msh" "${WORK_DIR}/threads2.msh" RESULT_VARIABLE differ)
-if(NOT differ EQUAL 0)
-  message(SEND_ERROR "cube_cylinder.step: 1 and 2 threads give different files")
-  math(EXPR failures "${failures} + 1")
-endif()
-
-# --volume: tetrahedra (MSH element type 4) in the output.
-execute_process(COMMAND "${REMESH6D}" "${SOURCE_DIR}/cad_inputs/filleted_box.brep"
-    -o "${WORK_DIR}/volume.msh" --relative-size 0.08 --volume -v 0
-  RESULT_VARIABLE rc ERROR_VARIABLE stderr TIMEOUT 300)
-file(STRINGS "${WORK_DIR}/volume.msh" tetBlocks REGEX "^3 [0-9]+ 4 [0-9]+$")
-if(NOT (rc STREQUAL "0" OR rc STREQUAL "1") OR NOT tetBlocks)
-  message(SEND_ERROR "--volume: exit '${rc}', tetrahedron blocks: '${tetBlocks}' ${stderr}")
-  math(EXPR failures "${failures} + 1")
-endif()
 
 if(failures GREATER 0)
   message(FATAL_ERROR "${failures} model check(s) failed")
