@@ -263,10 +263,10 @@ GmshSurface::~GmshSurface() {
     std::fprintf(
         stderr,
         "surface %d: %ld queries, %ld iterations, %ld Newton failures, %ld isInside calls, "
-        "%ld parity tests, %ld trimmed\n",
+        "%ld parity tests, %ld trimmed, %ld across a pole\n",
         tag_, counters_->queries.load(), counters_->iterations.load(),
         counters_->newtonFailures.load(), counters_->insideCalls.load(),
-        counters_->parityTests.load(), counters_->trimmed.load());
+        counters_->parityTests.load(), counters_->trimmed.load(), counters_->acrossPole.load());
 }
 
 int GmshSurface::cellOf(const Vec2& uvIn) const {
@@ -586,6 +586,46 @@ bool GmshSurface::newton(const Vec3& p, Vec2& uv, Local& e) const {
   return finish(false);
 }
 
+bool GmshSurface::acrossSingularity(const Vec3& p, Vec2& uv, Local& e) const {
+  const double scale = std::max(e.su.squaredNorm(), e.sv.squaredNorm());
+  if (e.su.cross(e.sv).norm() > 1e-8 * scale && scale > 0) return false;
+  const double rn = (e.x - p).norm();
+  const double tol = 1e-12 * std::max(1.0, box_.diagonal()) + 1e-15 * e.x.lpNorm<Eigen::Infinity>();
+  if (!(rn > tol)) return false;
+  // At a pole, Su = 0 along the collapsed line: the gradient in u vanishes
+  // there and the bound holds v, so Newton stops on the pole for any point whose
+  // closest point lies across it (u + pi on a sphere; sphere_rhino's judged
+  // error was 9x too large next to its poles). The way out is a start on the
+  // right side: points at about p's distance from the pole, all around it.
+  const int along = e.su.squaredNorm() < e.sv.squaredNorm() ? 0 : 1;
+  const int across = 1 - along;
+  const Vec2 span = uvMax_ - uvMin_;
+  const double inward = uv[across] < 0.5 * (uvMin_[across] + uvMax_[across]) ? 1.0 : -1.0;
+  const double speed = (across == 0 ? e.su : e.sv).norm();
+  const double offset = std::min(0.25 * span[across], speed > 0 ? rn / speed : 1e-3 * span[across]);
+  constexpr int kAround = 8;
+  Local best, trial;
+  double bestD = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < kAround; ++k) {
+    Vec2 q = uv;
+    q[along] = uvMin_[along] + (k + 0.5) / kAround * span[along];
+    q[across] += inward * offset;
+    value(clamp(q), trial);
+    const double d = (trial.x - p).norm();
+    if (d < bestD) {
+      bestD = d;
+      best = trial;
+    }
+  }
+  Vec2 restart = best.uv;
+  Local r;
+  newton(p, restart, r);
+  if (!((r.x - p).norm() < rn)) return false;
+  uv = restart;
+  e = r;
+  return true;
+}
+
 Vec2 GmshSurface::nearestNodeUV(const Vec3& p) const {
   std::size_t best = 0;
   double bestD = std::numeric_limits<double>::max();
@@ -638,6 +678,7 @@ SurfacePoint GmshSurface::closestPoint(const Vec3& p, const Vec2* hint) const {
     } catch (const std::string&) {
     }
   }
+  if (acrossSingularity(p, uv, e)) counters_->acrossPole.fetch_add(1, std::memory_order_relaxed);
   // Trimmed faces: a projection past a trim curve or into a hole is pulled back
   // along the way from the (inside) start to the last point inside the face.
   // Away from the trim curves the cell cache answers; near them, a way from the

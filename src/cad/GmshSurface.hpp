@@ -32,7 +32,7 @@ class GmshSurface : public Surface {
   // Counters of the slow paths, for the report on per-query costs.
   struct Counters {
     std::atomic<long> queries{0}, newtonFailures{0}, insideCalls{0}, trimmed{0};
-    std::atomic<long> iterations{0}, secondDerivatives{0}, parityTests{0};
+    std::atomic<long> iterations{0}, secondDerivatives{0}, parityTests{0}, acrossPole{0};
   };
   const Counters& counters() const { return *counters_; }
 
@@ -50,6 +50,9 @@ class GmshSurface : public Surface {
   Vec2 wrap(Vec2 uv) const;   // into the parameter bounds along periodic directions
   Vec2 clamp(Vec2 uv) const;  // into the bounds along the other directions
   bool newton(const Vec3& p, Vec2& uv, Local& e) const;
+  // Newton stopped on a singular point (a pole, an apex) away from p: restarts
+  // from points just off the collapsed line, all around it; true if one is nearer.
+  bool acrossSingularity(const Vec3& p, Vec2& uv, Local& e) const;
   Vec2 nearestNodeUV(const Vec3& p) const;
   Vec3 normalAt(const Vec2& uv) const;
   int cellOf(const Vec2& uv) const;

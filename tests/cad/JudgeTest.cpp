@@ -124,6 +124,59 @@ TEST_CASE("judge/cad: a Gmsh sphere mesh read back, judged against CAD and exact
   CHECK(fromStl.triangles.size() == mesh.triangles.size());
 }
 
+TEST_CASE("judge/cad: sphere_rhino.igs, points next to its degenerate poles and a mesh of it") {
+  // Rhino's unit sphere: one closed, non-periodic-in-v B-spline face whose rows
+  // v = vmin and v = vmax collapse to the poles (Su = 0 there). A closest point
+  // across a pole from the hint (u + pi) was answered with the pole itself:
+  // Newton stopped there, the u gradient being zero and v held by its bound.
+  const std::string model = std::string(REMESH6D_CAD_INPUTS) + "/sphere_rhino.igs";
+  const fs::path dir = judgeScratch("sphere_rhino");
+  const fs::path msh = dir / "sphere_rhino.msh";
+  {
+    // Gmsh's own mesh of the model, as scripts/compare makes it (uniform 8k):
+    // sampled next to the poles, it was judged at 9x its exact chord error.
+    GmshSession session(0);
+    gmsh::open(model);
+    gmsh::option::setNumber("Mesh.MeshSizeMax", 0.0503488);
+    gmsh::model::mesh::generate(2);
+    gmsh::write(msh.string());
+  }
+  GmshSession session(0);
+  // Read before the reference is loaded: reading replaces Gmsh's current model.
+  const TriangleSoup mesh = readTriangleMesh(msh.string());
+  REQUIRE(mesh.triangles.size() > 10000);
+  const CadReference cad(model);
+  REQUIRE(cad.patches() == 1);
+  double worst = 0.0;
+  Vec3 worstAt = Vec3::Zero();
+  for (double pole : {-1.0, 1.0})
+    for (double theta : {1e-4, 1e-3, 0.003, 0.01, 0.02, 0.05})
+      for (int k = 0; k < 16; ++k)
+        for (double r : {0.99, 1.0, 1.01}) {
+          const double phi = 2.0 * kPi * (k + 0.3) / 16.0;
+          const Vec3 p = r * Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                                  pole * std::cos(theta));
+          const double d = (cad.closestPoint(p, nullptr).x - p.normalized()).norm();
+          if (d > worst) {
+            worst = d;
+            worstAt = p;
+          }
+        }
+  INFO("worst at " << worstAt.transpose());
+  CHECK(worst < 1e-6);
+
+  JudgeOptions o;
+  o.surfaceSamples = 200000;
+  const JudgeFigures exact = judgeMesh(mesh, makeAnalyticReference(makeAnalyticModel("sphere")), o);
+  const JudgeFigures c = judgeMesh(mesh, cad.reference(), o);
+  MESSAGE("sphere_rhino, Gmsh mesh of " << mesh.triangles.size() << " triangles: mesh to surface "
+                                        << c.meshToSurface.max << " (exact sphere "
+                                        << exact.meshToSurface.max << "), Hausdorff " << c.hausdorff
+                                        << " (exact " << exact.hausdorff << ")");
+  CHECK(c.meshToSurface.max == doctest::Approx(exact.meshToSurface.max).epsilon(0.02));
+  CHECK(c.hausdorff == doctest::Approx(exact.hausdorff).epsilon(0.02));
+}
+
 TEST_CASE("judge/cad: a filleted box from cad_inputs, Gmsh's mesh is closed and close") {
   const std::string model = std::string(REMESH6D_CAD_INPUTS) + "/filleted_box.brep";
   const fs::path dir = judgeScratch("box");
