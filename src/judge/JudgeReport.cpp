@@ -99,6 +99,7 @@ std::string judgeJson(const JudgeFigures& f, const std::string& mesh, int indent
     to.add("misoriented_edges", std::to_string(t.misorientedEdges));
     to.add("duplicate_nodes", std::to_string(t.duplicateNodes));
     to.add("components", std::to_string(t.components));
+    to.add("self_intersections", std::to_string(t.selfIntersections));
     to.add("euler_characteristic", std::to_string(t.eulerCharacteristic));
     to.close();
     o.add("topology", ts.str());
@@ -190,7 +191,8 @@ void printJudgeSummary(std::ostream& out, const JudgeFigures& f, const std::stri
   out << "Info    : " << t.boundaryEdges << " boundary edges, " << t.nonManifoldEdges
       << " non-manifold edges, " << t.misorientedEdges << " misoriented edges, " << t.duplicateNodes
       << " duplicate nodes, " << t.degenerateTriangles << " degenerate triangles, "
-      << t.unusedVertices << " unused vertices\n";
+      << t.unusedVertices << " unused vertices, " << t.selfIntersections
+      << " crossing triangle pairs\n";
   out << std::scientific << std::setprecision(3);
   out << "Info    : Hausdorff " << f.hausdorff << " (" << relative(f.hausdorff, f.diagonal)
       << " of diagonal)\n";

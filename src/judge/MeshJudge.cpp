@@ -187,6 +187,50 @@ double angleDeg(const Vec3& u, const Vec3& v) {
 
 }  // namespace
 
+namespace {
+
+// Does the segment pq cross the inside of triangle abc? Strictly: touching
+// (an end on the plane, a crossing on an edge) does not count, so that meshes
+// that only meet at their seams are not flagged.
+bool pierces(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a);
+  const double dp = n.dot(p - a), dq = n.dot(q - a);
+  if (!(dp * dq < 0.0)) return false;
+  const Vec3 x = p + dp / (dp - dq) * (q - p);
+  const double s1 = n.dot((b - a).cross(x - a)), s2 = n.dot((c - b).cross(x - b)),
+               s3 = n.dot((a - c).cross(x - c));
+  return (s1 > 0 && s2 > 0 && s3 > 0) || (s1 < 0 && s2 < 0 && s3 < 0);
+}
+
+// Triangles that cross without sharing a vertex: what Gmsh's volume mesher
+// rejects as "a segment and a facet intersect". Neighbours (a common vertex)
+// are left out.
+long countSelfIntersections(const TriangleSoup& mesh) {
+  const TriangleTree tree(mesh.points, mesh.triangles);
+  std::vector<int> candidates;
+  long pairs = 0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& T = mesh.triangles[t];
+    const Vec3 &a = mesh.points[T[0]], &b = mesh.points[T[1]], &c = mesh.points[T[2]];
+    tree.overlapping(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c), candidates);
+    for (const int u : candidates) {
+      if (u <= static_cast<int>(t)) continue;
+      const auto& U = mesh.triangles[u];
+      bool shared = false;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) shared = shared || T[i] == U[j];
+      if (shared) continue;
+      const Vec3 &d = mesh.points[U[0]], &e = mesh.points[U[1]], &f = mesh.points[U[2]];
+      if (pierces(a, b, d, e, f) || pierces(b, c, d, e, f) || pierces(c, a, d, e, f) ||
+          pierces(d, e, a, b, c) || pierces(e, f, a, b, c) || pierces(f, d, a, b, c))
+        ++pairs;
+    }
+  }
+  return pairs;
+}
+
+}  // namespace
+
 TopologyFigures meshTopology(const TriangleSoup& mesh) {
   TopologyFigures f;
   const std::size_t n = mesh.points.size();
@@ -252,6 +296,7 @@ TopologyFigures meshTopology(const TriangleSoup& mesh) {
           nodes.unite(order[i], order[j]))
         ++f.duplicateNodes;
   f.eulerCharacteristic = f.vertices - f.edges + f.triangles;
+  f.selfIntersections = countSelfIntersections(mesh);
   return f;
 }
 

@@ -61,6 +61,7 @@ struct TopologyFigures {
   long misorientedEdges = 0;     // two triangles traverse it the same way
   long duplicateNodes = 0;       // points within 1e-12 * diagonal of an earlier one
   long components = 0;           // edge-connected sets of triangles
+  long selfIntersections = 0;    // pairs of triangles without a common vertex that cross
   long eulerCharacteristic = 0;  // V - E + F over the used vertices
 };
 

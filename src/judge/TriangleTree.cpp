@@ -114,6 +114,31 @@ double TriangleTree::boxDistance2(const Node& n, const Vec3& p) {
   return d.squaredNorm();
 }
 
+void TriangleTree::overlapping(const Vec3& lo, const Vec3& hi, std::vector<int>& out) const {
+  out.clear();
+  if (nodes_.empty()) return;
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  const auto disjoint = [&](const Vec3& a, const Vec3& b) {
+    return (b.array() < lo.array()).any() || (a.array() > hi.array()).any();
+  };
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    if (disjoint(n.min, n.max)) continue;
+    if (n.count == 0) {
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+      continue;
+    }
+    for (int i = n.first; i < n.first + n.count; ++i) {
+      const auto& t = triangles_[order_[i]];
+      const Vec3 &a = points_[t[0]], &b = points_[t[1]], &c = points_[t[2]];
+      if (!disjoint(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c))) out.push_back(order_[i]);
+    }
+  }
+}
+
 TriangleTree::Hit TriangleTree::closest(const Vec3& p, double bound2) const {
   Hit hit;
   hit.squaredDistance = bound2;

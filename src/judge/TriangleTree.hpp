@@ -37,6 +37,9 @@ class TriangleTree {
   // Closest triangle point to p among those closer than sqrt(bound2).
   Hit closest(const Vec3& p, double bound2 = std::numeric_limits<double>::infinity()) const;
 
+  // Every triangle whose box overlaps [lo, hi] goes to `out` (cleared first).
+  void overlapping(const Vec3& lo, const Vec3& hi, std::vector<int>& out) const;
+
   BoundingBox box() const;
   bool empty() const { return nodes_.empty(); }
 

@@ -181,6 +181,18 @@ TEST_CASE("judge: topology of a tetrahedron, a duplicated node, two components")
     pair.triangles = {{0, 1, 2}, {0, 1, 3}};  // both run 0 -> 1
     CHECK(meshTopology(pair).misorientedEdges == 1);
   }
+  SUBCASE("crossing triangles: a pair without a common vertex, none in a closed solid") {
+    CHECK(meshTopology(tetrahedron()).selfIntersections == 0);
+    TriangleSoup m;
+    m.points = {Vec3(0, 0, 0),      Vec3(2, 0, 0),     Vec3(0, 2, 0),   // in z = 0
+                Vec3(0.5, 0.5, -1), Vec3(0.5, 0.5, 1), Vec3(3, 3, 0),   // through its inside
+                Vec3(5, 5, -1),     Vec3(5, 5, 1),     Vec3(6, 6, 0)};  // far away
+    m.triangles = {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}};
+    CHECK(meshTopology(m).selfIntersections == 1);
+    // Touching is not crossing: the second triangle's vertex on the first's plane.
+    m.points[3] = Vec3(0.5, 0.5, 0);
+    CHECK(meshTopology(m).selfIntersections == 0);
+  }
   SUBCASE("degenerate triangles") {
     TriangleSoup m = tetrahedron();
     m.triangles.push_back({0, 0, 1});
