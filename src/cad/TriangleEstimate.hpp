@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "geometry/Vec.hpp"
-#include "metric/Metric6D.hpp"
 #include "remesh/GradedSizes.hpp"
 #include "remesh/RemeshOptions.hpp"
 
