@@ -24,4 +24,7 @@ foreach(script ${E2E_SCRIPTS})
     COMMAND ${CMAKE_COMMAND} -DREMESH6D=$<TARGET_FILE:remesh6d>
       -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/e2e_${name}
       -P ${script})
+  # CTest's default of 1500 s per test would cut the run of every model, which
+  # guards each step against hangs itself (tests/e2e/cad_models.cmake).
+  set_tests_properties(e2e_${name} PROPERTIES TIMEOUT 5400)
 endforeach()

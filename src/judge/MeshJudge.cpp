@@ -202,9 +202,11 @@ bool pierces(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const V
   return (s1 > 0 && s2 > 0 && s3 > 0) || (s1 < 0 && s2 < 0 && s3 < 0);
 }
 
-// Triangles that cross without sharing a vertex: what Gmsh's volume mesher
-// rejects as "a segment and a facet intersect". Neighbours (a common vertex)
-// are left out.
+// Pairs of triangles whose insides cross: what Gmsh's volume mesher rejects as
+// "a segment and a facet intersect". Two triangles with one common vertex v
+// meet in a segment from v; it reaches past v only if the edge of one opposite
+// v pierces the other. Edge neighbours and coplanar overlaps are folds, which
+// the normal deviation counts, not crossings.
 long countSelfIntersections(const TriangleSoup& mesh) {
   const TriangleTree tree(mesh.points, mesh.triangles);
   std::vector<int> candidates;
@@ -216,14 +218,20 @@ long countSelfIntersections(const TriangleSoup& mesh) {
     for (const int u : candidates) {
       if (u <= static_cast<int>(t)) continue;
       const auto& U = mesh.triangles[u];
-      bool shared = false;
+      int shared = 0, i0 = -1, j0 = -1;
       for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) shared = shared || T[i] == U[j];
-      if (shared) continue;
+        for (int j = 0; j < 3; ++j)
+          if (T[i] == U[j]) ++shared, i0 = i, j0 = j;
       const Vec3 &d = mesh.points[U[0]], &e = mesh.points[U[1]], &f = mesh.points[U[2]];
-      if (pierces(a, b, d, e, f) || pierces(b, c, d, e, f) || pierces(c, a, d, e, f) ||
-          pierces(d, e, a, b, c) || pierces(e, f, a, b, c) || pierces(f, d, a, b, c))
-        ++pairs;
+      if (shared == 0) {
+        if (pierces(a, b, d, e, f) || pierces(b, c, d, e, f) || pierces(c, a, d, e, f) ||
+            pierces(d, e, a, b, c) || pierces(e, f, a, b, c) || pierces(f, d, a, b, c))
+          ++pairs;
+      } else if (shared == 1) {
+        const Vec3 &t1 = mesh.points[T[(i0 + 1) % 3]], &t2 = mesh.points[T[(i0 + 2) % 3]];
+        const Vec3 &u1 = mesh.points[U[(j0 + 1) % 3]], &u2 = mesh.points[U[(j0 + 2) % 3]];
+        if (pierces(t1, t2, d, e, f) || pierces(u1, u2, a, b, c)) ++pairs;
+      }
     }
   }
   return pairs;

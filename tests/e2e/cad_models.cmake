@@ -95,9 +95,13 @@ foreach(model ${models})
   file(STRINGS "${out}" counts LIMIT_COUNT 1 REGEX "^[0-9]+ [0-9]+ [0-9]+ [0-9]+$")
   string(REGEX REPLACE "^.* ([0-9]+)$" "\\1" volumes "${counts}")
   list(FIND volumeFails "${model}" knownVolume)
-  set(volumeTimeout 120)
+  # A guard against hangs, not a speed check (speed is measured by
+  # scripts/cad_benchmark.py): Gmsh's 3D Delaunay refinement is slow on strongly
+  # anisotropic surface meshes (measured: m6_screw.step 97-121 s, our 34k
+  # triangles at s = 1; 0.6 s at s = 0), so a slower machine must not fail it.
+  set(volumeTimeout 900)
   if(knownVolume GREATER -1)
-    set(volumeTimeout 30)  # a known hang need not cost two minutes of every run
+    set(volumeTimeout 30)  # a known hang need not cost minutes of every run
   endif()
   execute_process(COMMAND "${REMESH6D}" "${SOURCE_DIR}/cad_inputs/${model}"
       -o "${WORK_DIR}/${stem}_vol.msh" --relative-size 0.05 --volume -v 0

@@ -193,6 +193,20 @@ TEST_CASE("judge: topology of a tetrahedron, a duplicated node, two components")
     m.points[3] = Vec3(0.5, 0.5, 0);
     CHECK(meshTopology(m).selfIntersections == 0);
   }
+  SUBCASE("crossing triangles: a pair with one common vertex") {
+    TriangleSoup m;
+    // Triangle 0 in z = 0; triangle 1 leaves the common vertex 0 and goes
+    // through triangle 0's inside, from z = -1 to z = 1.
+    m.points = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0), Vec3(1, 0.5, -1), Vec3(1, 0.5, 1)};
+    m.triangles = {{0, 1, 2}, {0, 3, 4}};
+    CHECK(meshTopology(m).selfIntersections == 1);
+    // The same fan with triangle 1 outside triangle 0's wedge: they only meet at 0.
+    m.points[3] = Vec3(-1, -0.5, -1);
+    m.points[4] = Vec3(-1, -0.5, 1);
+    CHECK(meshTopology(m).selfIntersections == 0);
+    // The closed tetrahedron's faces share vertices and never cross.
+    CHECK(meshTopology(tetrahedron()).selfIntersections == 0);
+  }
   SUBCASE("degenerate triangles") {
     TriangleSoup m = tetrahedron();
     m.triangles.push_back({0, 0, 1});
