@@ -30,11 +30,8 @@ set(degraded block.stp capot.brep crankarm.brep fridge_opened.brep hammer.iges m
 # and pump_carter.stp ours fails where Gmsh's own succeeds: our surface mesh
 # crosses itself (needles along small fillets' curves, docs/cad_models.md); on
 # mambo_s34.step Gmsh's 3D mesher does not finish within 120 s on ours (0.6 s on
-# its own surface mesh), and on m6_screw.step not within 300 s since commit 88a38cc
-# (its Delaunay refinement rejects candidate nodes without end: 389,000 iterations in
-# 85 s, 2,243 nodes inserted; 97-121 s in all before, 2.3 s on Gmsh's own mesh).
-set(volumeFails as1_tu_203.stp fridge_opened.brep block.stp pump_carter.stp mambo_s34.step
-  m6_screw.step)
+# its own surface mesh).
+set(volumeFails as1_tu_203.stp fridge_opened.brep block.stp pump_carter.stp mambo_s34.step)
 set(failures 0)
 
 foreach(model ${models})
