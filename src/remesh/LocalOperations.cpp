@@ -11,28 +11,10 @@ namespace remesh6d {
 namespace {
 // Flat up to rounding: heights below 1e-6 of the edge lengths.
 constexpr double kFlatTolerance = 1e-12;
-// A face stands across the surface when its normal is further from the surface's
-// than well-shaped faces can be (FlipEdges.cpp): then the flips that touch it
-// must bring the normals closer. A 6D edge of at most 1.5 L turns the normal by
-// at most phi = 1.5 L / (h s); a flat face over such a turn leans by about phi
-// at most. So: 2 phi, not below 60 degrees, and a few degrees inside the
-// inversion threshold at most (where phi is large: coarse meshes, s near 0).
-// The faces it catches are slivers, three nodes nearly in a row in 3D that only
-// their normals set apart in 6D (block.stp's tori: 40 crossing triangle pairs
-// with 87 degrees, 18 with 60).
-constexpr double kStandingAngleDeg = 60.0;
-// Nearly inverted is never inverted: at least this many degrees inside the
-// threshold, at most half of it.
+// Within this many degrees of the inversion threshold a face stands almost across
+// the surface (FlipEdges.cpp); at most half the threshold, so that a face nearly
+// inverted is never an inverted one.
 constexpr double kNearlyInvertedMarginDeg = 3.0;
-
-double standingAngleDeg(const RemeshOptions& options) {
-  const double inversion = options.inversionAngleDeg;
-  const double upper = inversion - std::min(kNearlyInvertedMarginDeg, 0.5 * inversion);
-  const double hs = options.normalWeight();
-  if (!(hs > 0.0)) return upper;
-  const double lean = 2.0 * 1.5 * options.targetLength / hs / kDegree;
-  return std::min(upper, std::max(kStandingAngleDeg, lean));
-}
 // Below the cosine of every threshold, 180 degrees included.
 constexpr double kDegenerateCos = -2.0;
 
@@ -56,7 +38,10 @@ PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const Remesh
       options_(options),
       metric_(options.normalWeight()),
       cosInversion_(std::cos(options.inversionAngleDeg * kDegree)),
-      cosNearlyInverted_(std::cos(standingAngleDeg(options) * kDegree)),
+      cosNearlyInverted_(
+          std::cos((options.inversionAngleDeg -
+                    std::min(kNearlyInvertedMarginDeg, 0.5 * options.inversionAngleDeg)) *
+                   kDegree)),
       longLength_(1.5 * options.targetLength),
       shortLength_(0.5 * options.targetLength),
       minAngle_(options.minAngleDeg * kDegree),

@@ -88,7 +88,7 @@ class PatchRemesher {
   RemeshOptions options_;
   Metric6D metric_;
   double cosInversion_;
-  double cosNearlyInverted_;  // standing across the surface (kStandingAngleDeg)
+  double cosNearlyInverted_;  // a few degrees inside the inversion threshold
   double longLength_;         // 1.5 L: SAMPLING splits beyond it
   double shortLength_;        // L / 2: OPTIMIZING collapses below it
   double minAngle_;           // theta_min (radians)
