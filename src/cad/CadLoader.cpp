@@ -3,6 +3,7 @@
 #include <gmsh.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include <stdexcept>
 
 #include "cad/GmshSession.hpp"
+#include "cad/InitialSizes.hpp"
 #include "cad/TemporaryOutput.hpp"
 
 namespace remesh6d {
@@ -125,7 +127,8 @@ double defaultInitialSize(double diagonal) {
   return diagonal / 20.0;
 }
 
-void makeInitialMesh(const std::string& path, double size, const GmshNumbers& overrides) {
+void makeInitialMesh(const std::string& path, double size, double turnDeg,
+                     const GmshNumbers& overrides) {
   if (!(size > 0.0)) {
     double xmin, ymin, zmin, xmax, ymax, zmax;
     gmsh::model::getBoundingBox(-1, -1, xmin, ymin, zmin, xmax, ymax, zmax);
@@ -142,10 +145,23 @@ void makeInitialMesh(const std::string& path, double size, const GmshNumbers& ov
   // Gmsh meshes surfaces in an OpenMP region, where an exception thrown by
   // AbortOnError = 2 terminates the process: collect errors instead and judge
   // the result by the surfaces left without triangles.
-  const std::string lastError = withErrorsLogged([] {
+  std::string lastError = withErrorsLogged([] {
     gmsh::model::mesh::clear();
     gmsh::model::mesh::generate(2);
   });
+  if (lastError.empty() && turnDeg > 0.0) {
+    const InitialSizes sizes =
+        curvatureCappedSizes(size, turnDeg * std::acos(-1.0) / 180.0, size / 16.0);
+    if (sizes.anyCapped()) {
+      gmsh::model::mesh::setSizeCallback(
+          [&sizes](int dim, int tag, double, double, double) { return sizes.of(dim, tag); });
+      lastError = withErrorsLogged([] {
+        gmsh::model::mesh::clear();
+        gmsh::model::mesh::generate(2);
+      });
+      gmsh::model::mesh::removeSizeCallback();
+    }
+  }
 
   gmsh::vectorpair surfaces;
   gmsh::model::getEntities(surfaces, 2);

@@ -25,10 +25,11 @@ struct CadRemeshOptions {
   double relativeSize = 0.0;
   long targetTriangles = 0;
   HealingOptions healing;
-  double initialSize = 0.0;  // Gmsh's initial mesh size; <= 0: diagonal / 20
-  int threads = 0;           // 0: std::thread::hardware_concurrency()
-  bool volume = false;       // tetrahedra in every volume, in process, after the write-back
-  int verbosity = 0;         // of Gmsh (see GmshSession)
+  double initialSize = 0.0;                        // Gmsh's initial mesh size; <= 0: diagonal / 20
+  double initialTurnDeg = kDefaultInitialTurnDeg;  // its cap per surface (CadLoader.hpp)
+  int threads = 0;                                 // 0: std::thread::hardware_concurrency()
+  bool volume = false;  // tetrahedra in every volume, in process, after the write-back
+  int verbosity = 0;    // of Gmsh (see GmshSession)
   // "-setnumber Name value": applied after our own Gmsh options, so they win.
   std::vector<std::pair<std::string, double>> gmshNumbers;
   // Called with one line per stage ("curves: 48 curves, 612 nodes, 0.01 s").

@@ -110,7 +110,8 @@ CadReference::CadReference(const std::string& path, double sampleSize, int threa
     diagonal = Vec3(x1 - x0, y1 - y0, z1 - z0).norm();
   });
   sampleSize_ = sampleSize > 0.0 ? sampleSize : diagonal / 100.0;
-  makeInitialMesh(path, sampleSize_);
+  // The guide mesh only seeds the projections: uniform, as the judge always had it.
+  makeInitialMesh(path, sampleSize_, 0.0);
   model_ = gmshCall(context, [] { return extractModel(); });
   for (const CadPatch& p : model_.patches) {
     if (p.triangles.empty()) continue;

@@ -167,6 +167,16 @@ const std::vector<OptionSpec>& options() {
        "CAD: element size of Gmsh's initial mesh",
        "diagonal / 20",
        [](CommandLine& c, const std::string& v) { c.initialSize = positive("--initial-size", v); }},
+      {{"--initial-turn"},
+       "DEG",
+       "CAD: surfaces whose initial triangles turn the normal by more than DEG are meshed again "
+       "finer (0: off)",
+       format(kDefaultInitialTurnDeg),
+       [](CommandLine& c, const std::string& v) {
+         const double x = nonNegative("--initial-turn", v);
+         if (!(x < 180.0)) bad("--initial-turn", "an angle in [0, 180)", v);
+         c.initialTurnDeg = x;
+       }},
       {{"--threads"},
        "N",
        "threads for the patch stage",

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "cad/CadLoader.hpp"
 #include "pipeline/AnalyticPipeline.hpp"
 
 namespace remesh6d {
@@ -21,7 +22,8 @@ struct CommandLine {
   InitialMeshKind initial = InitialMeshKind::Automatic;
   int initialResolution = 0;
   double initialSize = 0.0;  // CAD: size of Gmsh's initial mesh (0: diagonal / 20)
-  int threads = 0;           // 0: all cores
+  double initialTurnDeg = kDefaultInitialTurnDeg;  // CAD: curvature cap of that size
+  int threads = 0;                                 // 0: all cores
   int verbosity = 1;
   bool volume = false;
   // OpenCASCADE healing at import (Gmsh's Geometry.OCCFix*, OCCSewFaces).

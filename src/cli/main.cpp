@@ -98,6 +98,7 @@ int runCad(const CommandLine& cl) {
                              : cl.sewFaces == "off" ? HealingOptions::Sew::kOff
                                                     : HealingOptions::Sew::kAutomatic;
   options.initialSize = cl.initialSize;
+  options.initialTurnDeg = cl.initialTurnDeg;
   options.threads = cl.threads;
   options.volume = cl.volume;
   // Gmsh's own messages only from -v 3: its errors on the projections we retry

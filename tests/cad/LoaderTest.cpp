@@ -1,9 +1,11 @@
 #include <doctest/doctest.h>
 
 #include <fstream>
+#include <map>
 
 #include "CadTestUtil.hpp"
 #include "cad/GmshSession.hpp"
+#include "cad/InitialSizes.hpp"
 
 using namespace remesh6d;
 namespace fs = std::filesystem;
@@ -77,4 +79,71 @@ TEST_CASE("IGES faces are sewn automatically") {
   gmsh::vectorpair curves;
   gmsh::model::getEntities(curves, 1);
   CHECK(curves.size() == 105);  // 208 unsewn (SOURCES.md)
+}
+
+TEST_CASE("the initial mesh is made finer on surfaces whose triangles turn the normal") {
+  GmshSession session(0);
+  // A 10 x 10 x 10 box with one edge rounded at radius 1: the quarter cylinder is
+  // 1.57 wide, so triangles of size 3 span it and turn the normal by ~90 degrees.
+  const auto build = [](bool rounded) {
+    gmsh::clear();
+    gmsh::model::add(rounded ? "rounded" : "box");
+    const int box = gmsh::model::occ::addBox(0, 0, 0, 10, 10, 10);
+    gmsh::model::occ::synchronize();
+    if (rounded) {
+      gmsh::vectorpair edges, out;
+      gmsh::model::getEntities(edges, 1);
+      std::vector<int> curves;
+      for (const auto& [dim, tag] : edges) {
+        if (dim != 1) continue;
+        double x0, y0, z0, x1, y1, z1;
+        gmsh::model::getBoundingBox(1, tag, x0, y0, z0, x1, y1, z1);
+        if (x0 > 9.9 && y0 > 9.9 && curves.empty())
+          curves.push_back(tag);  // the edge along z at (10, 10)
+      }
+      REQUIRE(curves.size() == 1);
+      gmsh::model::occ::fillet({box}, curves, {1.0}, out);
+      gmsh::model::occ::synchronize();
+    }
+    const std::string path =
+        (test::scratchDir(rounded ? "turn_rounded" : "turn_box") / "m.brep").string();
+    gmsh::write(path);
+    loadCadFile(path);
+    return path;
+  };
+  const double size = 3.0, turn = 45.0 * 3.141592653589793 / 180.0;
+  const auto trianglesOn = [](int tag) {
+    std::vector<std::size_t> elements, nodes;
+    gmsh::model::mesh::getElementsByType(2, elements, nodes, tag);
+    return elements.size();
+  };
+
+  const std::string plain = build(false);
+  makeInitialMesh(plain, size, 0.0);
+  CHECK_FALSE(curvatureCappedSizes(size, turn, size / 16).anyCapped());
+
+  const std::string path = build(true);
+  makeInitialMesh(path, size, 0.0);
+  const CadModelData coarse = extractModel();
+  const int fillet = test::patchOfType(coarse, "Cylinder").tag;
+  const InitialSizes sizes = curvatureCappedSizes(size, turn, size / 16);
+  CHECK(sizes.anyCapped());
+  CHECK(sizes.of(2, fillet) < 0.75 * size);
+  CHECK(sizes.of(2, fillet) >= size / 16);
+  // The face at x = 0 touches neither the fillet nor its curves.
+  int far = -1;
+  std::map<int, std::size_t> before;
+  for (const auto& p : coarse.patches) {
+    before[p.tag] = p.triangles.size();
+    double x0, y0, z0, x1, y1, z1;
+    gmsh::model::getBoundingBox(2, p.tag, x0, y0, z0, x1, y1, z1);
+    if (x1 < 1e-6) far = p.tag;
+    if (p.tag != fillet) CHECK(sizes.of(2, p.tag) <= size);
+  }
+  REQUIRE(far > 0);
+  CHECK(sizes.of(2, far) == size);
+
+  makeInitialMesh(path, size, 45.0);
+  CHECK(trianglesOn(fillet) > 2 * before[fillet]);
+  CHECK(trianglesOn(far) == before[far]);
 }
