@@ -19,6 +19,12 @@
 namespace remesh6d {
 namespace {
 
+// Two patches whose distances to a point differ by less than this (relative to the
+// diagonal) are as close: coincident faces of solids that touch without being glued
+// (fridge_opened.brep: a hinge plate 4.8e-6 off the body's face). The same bound as
+// a node on its entity (issue 3).
+constexpr double kCoincidentTolerance = 1e-7;
+
 void requireReadable(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
@@ -167,6 +173,14 @@ std::size_t CadReference::fineTriangles() const {
 }
 
 SurfacePoint CadReference::closestPoint(const Vec3& p, const Vec2* /*hint*/) const {
+  return closest(p, nullptr);
+}
+
+SurfacePoint CadReference::closestPointFacing(const Vec3& p, const Vec3& facing) const {
+  return closest(p, &facing);
+}
+
+SurfacePoint CadReference::closest(const Vec3& p, const Vec3* facing) const {
   // Nearest fine-mesh points per patch (pruned by the patch boxes), then exact
   // projections from them, nearest fine mesh first; a patch whose fine mesh is
   // farther than the best exact distance plus its chord cannot win.
@@ -200,16 +214,18 @@ SurfacePoint CadReference::closestPoint(const Vec3& p, const Vec2* /*hint*/) con
             [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
   SurfacePoint answer;
   double answerD = std::numeric_limits<double>::infinity();
+  const double tie = facing ? kCoincidentTolerance * model_.box.diagonal() : 0.0;
   for (const Candidate& c : hits) {
     const Patch& patch = *patches_[c.patch];
-    if (c.distance - patch.chord > answerD) continue;
+    if (c.distance - patch.chord > answerD + tie) continue;
     const auto& uv = patch.data->cornerUV[c.hit.triangle];
     const Vec2 hint =
         c.hit.barycentric[0] * uv[0] + c.hit.barycentric[1] * uv[1] + c.hit.barycentric[2] * uv[2];
     const SurfacePoint s = patch.surface->closestPoint(p, &hint);
     const double d = (s.x - p).norm();
-    if (d < answerD) {
-      answerD = d;
+    const bool tied = facing && std::abs(d - answerD) <= tie;
+    if (tied ? s.n.dot(*facing) > answer.n.dot(*facing) : d < answerD) {
+      answerD = std::min(d, answerD);
       answer = s;
     }
   }
@@ -278,6 +294,9 @@ JudgeReference CadReference::reference() const {
   r.box = model_.box;
   r.parameterHints = false;
   r.sample = [this](std::size_t count) { return sample(count); };
+  r.closestFacing = [this](const Vec3& x, const Vec3& facing) {
+    return closestPointFacing(x, facing);
+  };
   return r;
 }
 

@@ -41,6 +41,9 @@ class CadReference : public Surface {
   // Closest point over all patches (the normal oriented as the extraction does:
   // outward for solids); `hint` is ignored, a uv means nothing across patches.
   SurfacePoint closestPoint(const Vec3& p, const Vec2* hint) const override;
+  // The same; among the patches within 1e-7 of the diagonal of the closest, the
+  // one whose normal is nearest `facing` (coincident faces of touching solids).
+  SurfacePoint closestPointFacing(const Vec3& p, const Vec3& facing) const;
   BoundingBox boundingBox() const override { return model_.box; }
 
   // About `count` points on the patches, weighted by area.
@@ -62,6 +65,7 @@ class CadReference : public Surface {
   std::vector<std::unique_ptr<Patch>> patches_;
   double maxChord_ = 0.0;
   void measureChords();
+  SurfacePoint closest(const Vec3& p, const Vec3* facing) const;
 };
 
 }  // namespace remesh6d

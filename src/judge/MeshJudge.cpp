@@ -403,10 +403,12 @@ JudgeFigures judgeMesh(const TriangleSoup& mesh, const JudgeReference& reference
       }
     });
     Vec3 centroid;
-    const SurfacePoint p = m2s.project(t, 1.0 / 3.0, 1.0 / 3.0, &centroid);
+    SurfacePoint p = m2s.project(t, 1.0 / 3.0, 1.0 / 3.0, &centroid);
     const auto& tri = mesh.triangles[t];
     const Vec3 n = (mesh.points[tri[1]] - mesh.points[tri[0]])
                        .cross(mesh.points[tri[2]] - mesh.points[tri[0]]);
+    if (reference.closestFacing && n.squaredNorm() > 0.0)
+      p = reference.closestFacing(centroid, n.normalized());
     normalDev[t] = n.squaredNorm() > 0.0 ? angleDeg(n, p.n) : 180.0;
     inverted[t] = n.squaredNorm() == 0.0 || n.normalized().dot(p.n) < cosLimit;
   });

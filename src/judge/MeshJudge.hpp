@@ -33,6 +33,10 @@ struct JudgeReference {
   // as hints for the samples inside their triangles. Off for multi-patch
   // references, where a uv means nothing outside its own patch.
   bool parameterHints = true;
+  // Optional, for the normal deviation: the closest point, and where several
+  // patches are as close (two solids touching face to face: coincident sheets
+  // with opposite normals), the one whose normal is nearest `facing`.
+  std::function<SurfacePoint(const Vec3& x, const Vec3& facing)> closestFacing;
 };
 
 struct JudgeOptions {

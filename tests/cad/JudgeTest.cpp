@@ -243,3 +243,37 @@ TEST_CASE("judge/cad: remesh6d stats end to end, and its one-line errors") {
   CHECK(runStats({(dir / "garbage.msh").string(), "--surface", "sphere"}) == 2);
   CHECK(runStats({"--help"}) == 0);
 }
+
+TEST_CASE(
+    "judge/cad: coincident faces of touching solids are judged by the face each triangle faces") {
+  // Two unit cubes side by side, not glued: at x = 1 two faces lie on each other,
+  // outward +x for the first cube and -x for the second.
+  const fs::path dir = judgeScratch("touching");
+  const fs::path brep = dir / "cubes.brep";
+  {
+    GmshSession session(0);
+    gmsh::model::add("cubes");
+    gmsh::model::occ::addBox(0, 0, 0, 1, 1, 1);
+    gmsh::model::occ::addBox(1, 0, 0, 1, 1, 1);
+    gmsh::model::occ::synchronize();
+    gmsh::write(brep.string());
+  }
+  GmshSession session(0);
+  const CadReference cad(brep.string());
+  // A triangle of each face at x = 1, each wound outward for its own cube.
+  TriangleSoup mesh;
+  mesh.points = {Vec3(1, 0.2, 0.2), Vec3(1, 0.8, 0.2), Vec3(1, 0.2, 0.8),
+                 Vec3(1, 0.3, 0.3), Vec3(1, 0.9, 0.3), Vec3(1, 0.3, 0.9)};
+  mesh.triangles = {{0, 1, 2}, {3, 5, 4}};
+  CHECK(((mesh.points[1] - mesh.points[0]).cross(mesh.points[2] - mesh.points[0])).x() > 0);
+  CHECK(((mesh.points[5] - mesh.points[3]).cross(mesh.points[4] - mesh.points[3])).x() < 0);
+  JudgeOptions o;
+  o.surfaceSamples = 1000;
+  const JudgeFigures f = judgeMesh(mesh, cad.reference(), o);
+  CHECK(f.inverted == 0);
+  CHECK(f.normalMaxDeg < 1e-6);
+  // Asked with a direction, the reference gives the sheet that faces it.
+  const Vec3 c(1, 0.5, 0.5);
+  CHECK(cad.closestPointFacing(c, Vec3(1, 0, 0)).n.x() == doctest::Approx(1.0));
+  CHECK(cad.closestPointFacing(c, Vec3(-1, 0, 0)).n.x() == doctest::Approx(-1.0));
+}
