@@ -3,7 +3,6 @@
 #include <gmsh.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -151,7 +150,7 @@ void makeInitialMesh(const std::string& path, double size, double turnDeg,
   });
   if (lastError.empty() && turnDeg > 0.0) {
     const InitialSizes sizes =
-        curvatureCappedSizes(size, turnDeg * std::acos(-1.0) / 180.0, size / 16.0);
+        turnCappedSizes(size, turnDeg * std::acos(-1.0) / 180.0, size / 16.0);
     if (sizes.anyCapped()) {
       gmsh::model::mesh::setSizeCallback(
           [&sizes](int dim, int tag, double, double, double) { return sizes.of(dim, tag); });

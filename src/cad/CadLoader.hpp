@@ -41,16 +41,15 @@ void loadCadFile(const std::string& path, const HealingOptions& healing = {},
 double defaultInitialSize(double diagonal);
 
 // The default of makeInitialMesh's `turnDeg`: measured on hammer.iges at 32k, s = 0.5
-// (docs/method.md, "The initial mesh").
+// (docs/method.md, "Initial meshes").
 constexpr double kDefaultInitialTurnDeg = 45.0;
 
 // Meshes every curve and surface with Gmsh's own mesher, element size `size`
 // (<= 0: defaultInitialSize), Gmsh's curvature-based sizing off (the 6D metric
 // is our sizing). With turnDeg > 0, surfaces whose triangles turn the normal by
 // more than turnDeg get a smaller size, never below size / 16, and the model is
-// meshed again (InitialSizes.hpp). Throws
-// std::runtime_error naming `path` and the surfaces without triangles when a
-// surface fails to mesh.
+// meshed again (InitialSizes.hpp). Throws std::runtime_error naming `path` and
+// the surfaces without triangles when a surface fails to mesh.
 void makeInitialMesh(const std::string& path, double size, double turnDeg = kDefaultInitialTurnDeg,
                      const GmshNumbers& overrides = {});
 

@@ -103,7 +103,7 @@ double InitialSizes::of(int dim, int tag) const {
   return it == sizes.end() ? size_ : it->second;
 }
 
-InitialSizes curvatureCappedSizes(double size, double turn, double floor) {
+InitialSizes turnCappedSizes(double size, double turn, double floor) {
   InitialSizes sizes;
   sizes.size_ = size;
   gmsh::vectorpair surfaces, curves, points;

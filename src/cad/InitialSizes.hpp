@@ -19,7 +19,7 @@ class InitialSizes {
   bool anyCapped() const { return capped_; }
 
  private:
-  friend InitialSizes curvatureCappedSizes(double size, double turn, double floor);
+  friend InitialSizes turnCappedSizes(double size, double turn, double floor);
   double size_ = 0.0;
   bool capped_ = false;
   std::map<int, double> surface_, curve_, point_;
@@ -29,6 +29,6 @@ class InitialSizes {
 // uncapped initial mesh): a triangle whose corner and centre normals differ by
 // θ > turn caps its surface's size at its longest edge * turn / θ, never below
 // `floor`.
-InitialSizes curvatureCappedSizes(double size, double turn, double floor);
+InitialSizes turnCappedSizes(double size, double turn, double floor);
 
 }  // namespace remesh6d

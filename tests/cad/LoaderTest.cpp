@@ -120,13 +120,13 @@ TEST_CASE("the initial mesh is made finer on surfaces whose triangles turn the n
 
   const std::string plain = build(false);
   makeInitialMesh(plain, size, 0.0);
-  CHECK_FALSE(curvatureCappedSizes(size, turn, size / 16).anyCapped());
+  CHECK_FALSE(turnCappedSizes(size, turn, size / 16).anyCapped());
 
   const std::string path = build(true);
   makeInitialMesh(path, size, 0.0);
   const CadModelData coarse = extractModel();
   const int fillet = test::patchOfType(coarse, "Cylinder").tag;
-  const InitialSizes sizes = curvatureCappedSizes(size, turn, size / 16);
+  const InitialSizes sizes = turnCappedSizes(size, turn, size / 16);
   CHECK(sizes.anyCapped());
   CHECK(sizes.of(2, fillet) < 0.75 * size);
   CHECK(sizes.of(2, fillet) >= size / 16);
