@@ -22,7 +22,7 @@ struct CommandLine {
   InitialMeshKind initial = InitialMeshKind::Automatic;
   int initialResolution = 0;
   double initialSize = 0.0;  // CAD: size of Gmsh's initial mesh (0: diagonal / 20)
-  double initialTurnDeg = kDefaultInitialTurnDeg;  // CAD: curvature cap of that size
+  double initialTurnDeg = kDefaultInitialTurnDeg;  // CAD: --initial-turn
   int threads = 0;                                 // 0: all cores
   int verbosity = 1;
   bool volume = false;

@@ -402,13 +402,17 @@ JudgeFigures judgeMesh(const TriangleSoup& mesh, const JudgeReference& reference
         triWhere[t] = Vec2(b, c);
       }
     });
-    Vec3 centroid;
-    SurfacePoint p = m2s.project(t, 1.0 / 3.0, 1.0 / 3.0, &centroid);
     const auto& tri = mesh.triangles[t];
     const Vec3 n = (mesh.points[tri[1]] - mesh.points[tri[0]])
                        .cross(mesh.points[tri[2]] - mesh.points[tri[0]]);
-    if (reference.closestFacing && n.squaredNorm() > 0.0)
-      p = reference.closestFacing(centroid, n.normalized());
+    Vec3 centroid;
+    // One projection of the centroid: the facing one where the reference has it.
+    const SurfacePoint p =
+        reference.closestFacing && n.squaredNorm() > 0.0
+            ? reference.closestFacing(
+                  (mesh.points[tri[0]] + mesh.points[tri[1]] + mesh.points[tri[2]]) / 3.0,
+                  n.normalized())
+            : m2s.project(t, 1.0 / 3.0, 1.0 / 3.0, &centroid);
     normalDev[t] = n.squaredNorm() > 0.0 ? angleDeg(n, p.n) : 180.0;
     inverted[t] = n.squaredNorm() == 0.0 || n.normalized().dot(p.n) < cosLimit;
   });
