@@ -13,8 +13,11 @@ namespace {
 
 // Samples per curve: dense enough that a chord of a circle of the strip's own
 // size is within a few percent of the arc (the initial chain, at diagonal / 20,
-// can be a hexagon on a small hole).
-constexpr int kSamples = 64;
+// can be a hexagon on a small hole), and a few per initial chain edge on long
+// curves: 64 samples on m6_screw's helix of 12 turns were chords of a sixth of
+// a turn, 0.4 off the curve across a thread flank 0.125 wide.
+constexpr int kMinSamples = 64;
+constexpr int kSamplesPerChainEdge = 4;
 
 double boxDistance(const BoundingBox& b, const Vec3& p) {
   return (p - p.cwiseMax(b.min).cwiseMin(b.max)).norm();
@@ -45,8 +48,10 @@ PatchClearance::PatchClearance(const CadPatch& patch, const CadModelData& model,
     const GmshCurve curve(c);
     const double t0 = c.t.front(), t1 = c.t.back();
     std::size_t k = 0;
-    for (int i = 0; i <= kSamples; ++i) {
-      const double t = t0 + (t1 - t0) * i / kSamples;
+    const int samples =
+        std::max(kMinSamples, kSamplesPerChainEdge * static_cast<int>(c.t.size() - 1));
+    for (int i = 0; i <= samples; ++i) {
+      const double t = t0 + (t1 - t0) * i / samples;
       while (k + 2 < c.t.size() && c.t[k + 1] < t) ++k;
       const double span = c.t[k + 1] - c.t[k];
       const double w = span > 0 ? std::clamp((t - c.t[k]) / span, 0.0, 1.0) : 0.0;
