@@ -137,4 +137,13 @@ void PatchRemesher::pushLinkEdges(Index v) {
   });
 }
 
+void PatchRemesher::pushEarEdges(Index v) {
+  mesh_.forEachOutgoing(v, [&](Index h) {
+    const Index w = mesh_.to(h), u = mesh_.from(TriMesh::prev(h));
+    if (!mesh_.isLocked(v) || !mesh_.isLocked(w) || !mesh_.isLocked(u)) return;
+    for (const Index e : {h, TriMesh::next(h), TriMesh::prev(h)})
+      if (!mesh_.isLockedEdge(e)) pushEdge(mesh_.from(e), mesh_.to(e));
+  });
+}
+
 }  // namespace remesh6d

@@ -260,7 +260,13 @@ bool PatchRemesher::collapseOnto(Index h) {
   for (std::size_t i = 0; i < ring_.size(); ++i)
     if (TriMesh::face(ring_[i]) != f && TriMesh::face(ring_[i]) != gf)
       rememberFace(TriMesh::face(ring_[i]), ringCos_[i]);
+  // The paper pushes b's link edges. Where a stood between b and two curve
+  // nodes, the collapse leaves an ear, three consecutive nodes of one curve,
+  // whose inner edge is a spoke of b: pushed too (screw.step's cone strip kept
+  // two ears of 0.6 degrees). Pushing every spoke flips more and, measured on
+  // the models of cad_inputs, leaves more patches below the quality asked.
   pushLinkEdges(b);
+  pushEarEdges(b);
   flipEdges();
   return true;
 }

@@ -82,6 +82,9 @@ class PatchRemesher {
 
   void pushEdge(Index a, Index b) { stack_.emplace_back(a, b); }
   void pushLinkEdges(Index v);
+  // The free edges of v's faces whose three corners are all locked (curve
+  // nodes): an ear's inner edge, which no link edge of v is.
+  void pushEarEdges(Index v);
 
   TriMesh& mesh_;
   const Surface& surface_;
