@@ -251,6 +251,26 @@ TEST_CASE("pipeline: a plate thinner than L: close curve nodes on its sides, gra
   }
 }
 
+TEST_CASE("pipeline: no ear of three curve nodes is left on screw.step's cone strip") {
+  // Surface 9, a 45-degree strip between two circles, had two ears (three
+  // consecutive nodes of curve 19, 0.6 degrees in 6D) that a collapse left and
+  // FLIPEDGES never saw: their inner edge was a spoke of the surviving vertex.
+  const fs::path dir = test::scratchDir("screw_ears");
+  GmshSession session(0);
+  CadRemeshOptions options;
+  options.targetTriangles = 20000;  // the CLI's default
+  const CadRemeshSummary s = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/screw.step",
+                                           (dir / "screw.msh").string(), options);
+  bool found = false;
+  for (const CadPatchSummary& p : s.patches) {
+    if (p.tag != 9) continue;
+    found = true;
+    CHECK(p.qualityReached);
+    CHECK(p.quality.minAngleDeg >= 15.0);
+  }
+  CHECK(found);
+}
+
 // Issue 3, item 8 on the fast models of cad_inputs (the big ones are in
 // docs/cad_models.md): mesh on every entity, nodes on their entities, curves
 // as chains, closed solids watertight, no inverted triangle.
