@@ -22,15 +22,12 @@
 #include "cad/Stitcher.hpp"
 #include "cad/TemporaryOutput.hpp"
 #include "cad/TriangleEstimate.hpp"
+#include "cad/VolumeOptions.hpp"
 #include "metric/Metric6D.hpp"
 
 namespace remesh6d {
 
 namespace {
-
-// Mesh.MaxIterDelaunay3D for --volume: insertion attempts per surface node, plus a floor.
-constexpr long kVolumeInsertionsPerNode = 2;
-constexpr long kVolumeInsertionsFloor = 10000;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
@@ -369,18 +366,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
 
   if (options.volume && !model.volumes.empty()) {
     t = Clock::now();
-    // Gmsh's Delaunay refinement keeps trying to insert points it then rejects
-    // next to strongly stretched surface triangles, and in 4.8.4 nothing ends
-    // that: on cylinder_small_fillet.brep 3.9 million attempts in 300 s (with the
-    // initial mesh of --initial-turn), on m6_screw.step 170,000 attempts for
-    // 1,426 nodes in 142 s. The meshes that go well take 1-2 attempts per surface
-    // node (filleted_box.brep: 5,500 for 4,497 nodes, torus.brep 7,000 for
-    // 4,192), so 2 per node and a floor bound the refinement without changing
-    // them; what is left unrefined stays a valid tetrahedralization of the
-    // volume. -setnumber still wins.
-    gmsh::option::setNumber(
-        "Mesh.MaxIterDelaunay3D",
-        static_cast<double>(kVolumeInsertionsPerNode * written.nodes + kVolumeInsertionsFloor));
+    setVolumeMeshingOptions(written.nodes);
     applyGmshNumbers(options.gmshNumbers);
     gmshCall("'" + input + "': volume meshing failed", [] { gmsh::model::mesh::generate(3); });
     std::vector<std::size_t> tets, tetNodes;

@@ -25,13 +25,12 @@ set(models
 # three bad triangles.
 set(degraded block.stp capot.brep crankarm.brep fridge_opened.brep hammer.iges m6_screw.step
   mambo_s34.step pump_carter.stp t20_data.step)
-# --volume fails (measured): Gmsh's own volume mesh fails on as1_tu_203 (no
-# elements in volume 3) and fridge_opened (overlapping facets) too; on block.stp
-# and pump_carter.stp ours fails where Gmsh's own succeeds: our surface mesh
-# crosses itself (needles along small fillets' curves, docs/cad_models.md); on
-# mambo_s34.step Gmsh's 3D mesher does not finish within 120 s on ours (0.6 s on
-# its own surface mesh).
-set(volumeFails as1_tu_203.stp fridge_opened.brep block.stp pump_carter.stp mambo_s34.step)
+# --volume fails (measured): "A segment and a facet intersect". On
+# fridge_opened the hinge plates touch the body face to face without being
+# glued, and Gmsh's own volume mesh fails there too (overlapping facets); on
+# block.stp our surface mesh crosses itself (needles along small fillets'
+# curves, docs/cad_models.md).
+set(volumeFails fridge_opened.brep block.stp)
 set(failures 0)
 
 foreach(model ${models})
