@@ -180,7 +180,25 @@ SurfacePoint CadReference::closestPointFacing(const Vec3& p, const Vec3& facing)
   return closest(p, &facing);
 }
 
-SurfacePoint CadReference::closest(const Vec3& p, const Vec3* facing) const {
+std::array<Vec3, 3> CadReference::cornerNormals(const Vec3& a, const Vec3& b, const Vec3& c) const {
+  const Vec3 n = (b - a).cross(c - a);
+  const Vec3 facing = n.squaredNorm() > 0.0 ? n.normalized() : Vec3::Zero();
+  std::size_t index = 0;
+  closest((a + b + c) / 3.0, n.squaredNorm() > 0.0 ? &facing : nullptr, &index);
+  const Patch& patch = *patches_[index];
+  std::array<Vec3, 3> normals;
+  const Vec3* corners[] = {&a, &b, &c};
+  for (int i = 0; i < 3; ++i) {
+    const TriangleTree::Hit hit = patch.tree->closest(*corners[i]);
+    const auto& uv = patch.data->cornerUV[hit.triangle];
+    const Vec2 hint =
+        hit.barycentric[0] * uv[0] + hit.barycentric[1] * uv[1] + hit.barycentric[2] * uv[2];
+    normals[i] = patch.surface->closestPoint(*corners[i], &hint).n;
+  }
+  return normals;
+}
+
+SurfacePoint CadReference::closest(const Vec3& p, const Vec3* facing, std::size_t* patchOut) const {
   // Nearest fine-mesh points per patch (pruned by the patch boxes), then exact
   // projections from them, nearest fine mesh first; a patch whose fine mesh is
   // farther than the best exact distance plus its chord cannot win.
@@ -227,6 +245,7 @@ SurfacePoint CadReference::closest(const Vec3& p, const Vec3* facing) const {
     if (tied ? s.n.dot(*facing) > answer.n.dot(*facing) : d < answerD) {
       answerD = std::min(d, answerD);
       answer = s;
+      if (patchOut) *patchOut = c.patch;
     }
   }
   return answer;
@@ -296,6 +315,9 @@ JudgeReference CadReference::reference() const {
   r.sample = [this](std::size_t count) { return sample(count); };
   r.closestFacing = [this](const Vec3& x, const Vec3& facing) {
     return closestPointFacing(x, facing);
+  };
+  r.cornerNormals = [this](const Vec3& a, const Vec3& b, const Vec3& c) {
+    return cornerNormals(a, b, c);
   };
   return r;
 }

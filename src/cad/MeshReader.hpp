@@ -4,6 +4,7 @@
 // through their public headers.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -44,6 +45,9 @@ class CadReference : public Surface {
   // The same; among the patches within 1e-7 of the diagonal of the closest, the
   // one whose normal is nearest `facing` (coincident faces of touching solids).
   SurfacePoint closestPointFacing(const Vec3& p, const Vec3& facing) const;
+  // The normals at a triangle's corners on the patch closest to its centroid
+  // (facing the triangle): the lift the remesher gives a triangle of that patch.
+  std::array<Vec3, 3> cornerNormals(const Vec3& a, const Vec3& b, const Vec3& c) const;
   BoundingBox boundingBox() const override { return model_.box; }
 
   // About `count` points on the patches, weighted by area.
@@ -65,7 +69,7 @@ class CadReference : public Surface {
   std::vector<std::unique_ptr<Patch>> patches_;
   double maxChord_ = 0.0;
   void measureChords();
-  SurfacePoint closest(const Vec3& p, const Vec3* facing) const;
+  SurfacePoint closest(const Vec3& p, const Vec3* facing, std::size_t* patch = nullptr) const;
 };
 
 }  // namespace remesh6d

@@ -39,27 +39,42 @@ class ScratchModel {
 
 void writeTriMesh(const TriMesh& mesh, const std::vector<double>& faceValues,
                   const std::string& viewName, const std::string& path) {
+  TriangleSoup soup;
+  soup.points.reserve(static_cast<std::size_t>(mesh.vertexSlots()));
+  for (TriMesh::Index v = 0; v < mesh.vertexSlots(); ++v) soup.points.push_back(mesh.position(v));
+  soup.triangles.reserve(static_cast<std::size_t>(mesh.numFaces()));
+  for (TriMesh::Index f = 0; f < mesh.faceSlots(); ++f) {
+    if (!mesh.faceAlive(f)) continue;
+    const auto t = mesh.faceVertices(f);
+    soup.triangles.push_back(
+        {static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2])});
+  }
+  writeTriangleSoup(soup, faceValues, viewName, path);
+}
+
+void writeTriangleSoup(const TriangleSoup& soup, const std::vector<double>& faceValues,
+                       const std::string& viewName, const std::string& path) {
   const std::string context = "cannot write '" + path + "'";
-  if (faceValues.size() != static_cast<std::size_t>(mesh.numFaces()))
+  if (faceValues.size() != soup.triangles.size())
     throw std::invalid_argument(context + ": " + std::to_string(faceValues.size()) +
-                                " face values for " + std::to_string(mesh.numFaces()) + " faces");
+                                " face values for " + std::to_string(soup.triangles.size()) +
+                                " faces");
 
   std::unique_ptr<GmshSession> ownSession;
   if (!GmshSession::active()) ownSession = std::make_unique<GmshSession>(0);
 
-  // Gmsh node tags must be positive and dense: number the vertices used by faces.
-  std::vector<std::size_t> nodeOf(static_cast<std::size_t>(mesh.vertexSlots()), 0);
+  // Gmsh node tags must be positive and dense: number the points in order of first use.
+  std::vector<std::size_t> nodeOf(soup.points.size(), 0);
   std::vector<std::size_t> nodeTags, elementNodes, elementTags;
   std::vector<double> coords;
-  elementNodes.reserve(3 * static_cast<std::size_t>(mesh.numFaces()));
-  for (TriMesh::Index f = 0; f < mesh.faceSlots(); ++f) {
-    if (!mesh.faceAlive(f)) continue;
-    for (TriMesh::Index v : mesh.faceVertices(f)) {
-      std::size_t& tag = nodeOf[static_cast<std::size_t>(v)];
+  elementNodes.reserve(3 * soup.triangles.size());
+  for (const auto& t : soup.triangles) {
+    for (int v : t) {
+      std::size_t& tag = nodeOf.at(static_cast<std::size_t>(v));
       if (tag == 0) {
         tag = nodeTags.size() + 1;
         nodeTags.push_back(tag);
-        const Vec3& x = mesh.position(v);
+        const Vec3& x = soup.points[static_cast<std::size_t>(v)];
         coords.insert(coords.end(), {x.x(), x.y(), x.z()});
       }
       elementNodes.push_back(tag);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "initial/TriangleSoup.hpp"
 #include "mesh/TriMesh.hpp"
 
 namespace remesh6d {
@@ -18,5 +19,10 @@ namespace remesh6d {
 // and renames it, so no partial file is left on failure. Throws std::runtime_error.
 void writeTriMesh(const TriMesh& mesh, const std::vector<double>& faceValues,
                   const std::string& viewName, const std::string& path);
+
+// The same for a triangle soup (any mesh, manifold or not; `faceValues` one per
+// triangle, in order). Points no triangle uses are left out.
+void writeTriangleSoup(const TriangleSoup& soup, const std::vector<double>& faceValues,
+                       const std::string& viewName, const std::string& path);
 
 }  // namespace remesh6d

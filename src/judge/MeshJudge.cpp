@@ -524,16 +524,22 @@ JudgeFigures judgeMesh(const TriangleSoup& mesh, const JudgeReference& reference
   if (options.anisotropy >= 0.0) {
     f.has6D = true;
     f.anisotropy = options.anisotropy;
-    f.normalWeight = f.meanDimension * options.anisotropy;
+    f.normalWeight = (options.scale > 0.0 ? options.scale : f.meanDimension) * options.anisotropy;
     const Metric6D metric(f.normalWeight);
     const auto& v = m2s.vertices();
+    f.angle6DPerTriangle.assign(nt, 0.0);
+    parallelFor(nt, threads, [&](std::size_t t, int) {
+      const auto& tri = mesh.triangles[t];
+      const Vec3 &a = mesh.points[tri[0]], &b = mesh.points[tri[1]], &c = mesh.points[tri[2]];
+      const std::array<Vec3, 3> n =
+          reference.cornerNormals ? reference.cornerNormals(a, b, c)
+                                  : std::array<Vec3, 3>{v[tri[0]].n, v[tri[1]].n, v[tri[2]].n};
+      f.angle6DPerTriangle[t] = metric.minAngle(a, n[0], b, n[1], c, n[2]) / kDegree;
+    });
     f.angle6DHistogram.assign(12, 0);
     double sum = 0.0;
     f.angle6DMinDeg = nt > 0 ? 180.0 : 0.0;
-    for (const auto& tri : mesh.triangles) {
-      const double a = metric.minAngle(mesh.points[tri[0]], v[tri[0]].n, mesh.points[tri[1]],
-                                       v[tri[1]].n, mesh.points[tri[2]], v[tri[2]].n) /
-                       kDegree;
+    for (const double a : f.angle6DPerTriangle) {
       f.angle6DMinDeg = std::min(f.angle6DMinDeg, a);
       sum += a;
       ++f.angle6DHistogram[std::clamp(static_cast<int>(a / 5.0), 0, 11)];

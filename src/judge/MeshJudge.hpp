@@ -4,6 +4,7 @@
 // same code as ours.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -37,6 +38,12 @@ struct JudgeReference {
   // patches are as close (two solids touching face to face: coincident sheets
   // with opposite normals), the one whose normal is nearest `facing`.
   std::function<SurfacePoint(const Vec3& x, const Vec3& facing)> closestFacing;
+  // Optional, for the 6D figures: the exact normals at a triangle's corners a, b, c
+  // on the one patch the triangle lies on. The remesher lifts each triangle with
+  // its own patch's normals, so a corner on a sharp curve must take this patch's
+  // normal and not the neighbour's; without it each vertex takes the normal of its
+  // closest point (right on smooth references only).
+  std::function<std::array<Vec3, 3>(const Vec3& a, const Vec3& b, const Vec3& c)> cornerNormals;
 };
 
 struct JudgeOptions {
@@ -49,6 +56,7 @@ struct JudgeOptions {
   bool refineMaximum = true;
   std::size_t surfaceSamples = 0;  // 0: 16 per triangle, clamped to [2e5, 4e6]
   double anisotropy = -1.0;        // s for the 6D figures; < 0: no 6D figures
+  double scale = 0.0;              // h of the 6D figures; <= 0: the reference's meanDimension
   double targetLength = 0.0;       // L (6D) for the 6D edge lengths; <= 0: none
   double inversionAngleDeg = 90.0;
   int threads = 0;  // 0: all cores
@@ -81,7 +89,7 @@ struct DistanceFigures {
 struct JudgeFigures {
   std::string reference;
   double diagonal = 0.0;       // of the reference's bounding box
-  double meanDimension = 0.0;  // h of Section 4.1, for the 6D figures
+  double meanDimension = 0.0;  // of the reference's bounding box: h of Section 4.1
   double meshArea = 0.0;
   double referenceArea = 0.0;  // sum of the surface samples' weights
   TopologyFigures topology;
@@ -99,9 +107,10 @@ struct JudgeFigures {
   double stretchMax = 0.0, stretchMean = 0.0, stretchMedian = 0.0;     // finite ones only
 
   bool has6D = false;
-  double anisotropy = 0.0, normalWeight = 0.0;  // s and h s
+  double anisotropy = 0.0, normalWeight = 0.0;  // s and h s (h: options.scale or meanDimension)
   double angle6DMinDeg = 0.0, angle6DMeanMinDeg = 0.0;
-  std::vector<long> angle6DHistogram;  // smallest 6D angle, bins of 5 deg over [0, 60]
+  std::vector<double> angle6DPerTriangle;  // smallest 6D angle of each triangle, soup order
+  std::vector<long> angle6DHistogram;      // smallest 6D angle, bins of 5 deg over [0, 60]
   bool hasLengths = false;
   double targetLength = 0.0;
   double lengthMin = 0.0, lengthP05 = 0.0, lengthMedian = 0.0, lengthP95 = 0.0, lengthMax = 0.0;

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
+#include "cad/CadRemesher.hpp"
 #include "cad/GmshSession.hpp"
 #include "cad/MeshReader.hpp"
 #include "geometry/analytic/AnalyticModel.hpp"
@@ -40,6 +42,55 @@ void writeSphere(const fs::path& brep, const fs::path& msh, double size) {
   gmsh::option::setNumber("Mesh.MeshSizeMax", size);
   gmsh::model::mesh::generate(2);
   gmsh::write(msh.string());
+}
+
+// The "min 6D angle" values of the .msh at `path`, in the order of its triangles
+// (gmsh::model::mesh::getElements(2)), with each triangle's centroid.
+struct ViewValues {
+  std::vector<double> values;
+  std::vector<Vec3> centroids;
+};
+ViewValues readView(const std::string& path) {
+  gmsh::clear();
+  gmsh::open(path);
+  std::vector<int> views;
+  gmsh::view::getTags(views);
+  REQUIRE(views.size() == 1);
+  std::string name;
+  gmsh::option::getString("View[0].Name", name);
+  CHECK(name == "min 6D angle");
+  std::string type;
+  std::vector<std::size_t> tags;
+  std::vector<std::vector<double>> data;
+  double time = 0.0;
+  int components = 0;
+  gmsh::view::getModelData(views[0], 0, type, tags, data, time, components);
+  CHECK(type == "ElementData");
+  CHECK(components == 1);
+  std::map<std::size_t, double> byTag;
+  for (std::size_t i = 0; i < tags.size(); ++i) byTag[tags[i]] = data[i].at(0);
+  CHECK(byTag.size() == tags.size());
+  ViewValues out;
+  std::vector<int> types;
+  std::vector<std::vector<std::size_t>> elements, nodes;
+  gmsh::model::mesh::getElements(types, elements, nodes, 2, -1);
+  for (std::size_t k = 0; k < types.size(); ++k) {
+    REQUIRE(types[k] == 2);  // 3-node triangles only
+    for (std::size_t e = 0; e < elements[k].size(); ++e) {
+      const auto it = byTag.find(elements[k][e]);
+      REQUIRE(it != byTag.end());
+      out.values.push_back(it->second);
+      Vec3 c = Vec3::Zero();
+      for (int i = 0; i < 3; ++i) {
+        std::vector<double> x, uv;
+        gmsh::model::mesh::getNode(nodes[k][3 * e + i], x, uv);
+        c += Vec3(x[0], x[1], x[2]) / 3.0;
+      }
+      out.centroids.push_back(c);
+    }
+  }
+  CHECK(out.values.size() == byTag.size());  // one value per triangle, no other
+  return out;
 }
 
 int runStats(std::vector<std::string> args) {
@@ -276,4 +327,60 @@ TEST_CASE(
   const Vec3 c(1, 0.5, 0.5);
   CHECK(cad.closestPointFacing(c, Vec3(1, 0, 0)).n.x() == doctest::Approx(1.0));
   CHECK(cad.closestPointFacing(c, Vec3(-1, 0, 0)).n.x() == doctest::Approx(-1.0));
+}
+
+TEST_CASE("judge/cad: stats --view-output gives the remesher's own min 6D angle view") {
+  // cube_cylinder has sharp curves: the triangles there show whether each corner
+  // is lifted with its own patch's normal, as the remesher does.
+  const fs::path dir = judgeScratch("view_output");
+  const std::string input = std::string(REMESH6D_CAD_INPUTS) + "/cube_cylinder.step";
+  const std::string ours = (dir / "ours.msh").string(), judged = (dir / "judged.msh").string();
+  const std::string s = "2";  // not the default, so that a forgotten s would show
+  double h = 0.0;
+  {
+    GmshSession session(0);
+    CadRemeshOptions options;
+    options.relativeSize = 0.08;
+    options.threads = 2;
+    options.remesh.anisotropy = std::stod(s);
+    h = remeshCadFile(input, ours, options).used.scale;
+  }
+  // Without --h: the judge's h of a CAD reference is the remesher's.
+  const fs::path json = dir / "judged.json";
+  REQUIRE(runStats({ours, "--ref", input, "-s", s, "--view-output", judged, "--report",
+                    json.string(), "-q", "--samples", "20000"}) == 0);
+  std::stringstream text;
+  text << std::ifstream(json).rdbuf();
+  CHECK(text.str().find("\"mean_dimension\"") != std::string::npos);
+
+  // The judge's h is the remesher's: passing it explicitly changes nothing.
+  std::ostringstream hText;
+  hText.precision(17);
+  hText << h;
+  const std::string again = (dir / "again.msh").string();
+  REQUIRE(runStats({ours, "--ref", input, "-s", s, "--h", hText.str(), "--view-output", again, "-q",
+                    "--samples", "20000"}) == 0);
+
+  {
+    GmshSession session(0);
+    const ViewValues mine = readView(ours), theirs = readView(judged), third = readView(again);
+    REQUIRE(mine.values.size() > 300);
+    REQUIRE(theirs.values.size() == mine.values.size());
+    REQUIRE(third.values.size() == mine.values.size());
+    double worst = 0.0;
+    for (std::size_t t = 0; t < mine.values.size(); ++t) {
+      CHECK((mine.centroids[t] - theirs.centroids[t]).norm() < 1e-12);
+      worst = std::max(worst, std::abs(mine.values[t] - theirs.values[t]));
+      CHECK(third.values[t] == doctest::Approx(theirs.values[t]).epsilon(1e-9));
+    }
+    MESSAGE("cube_cylinder, " << mine.values.size() << " triangles, h = " << h
+                              << ": largest difference " << worst << " deg");
+    CHECK(worst < 1e-6);
+  }
+
+  // --view-output without -s: exit 2 and no file.
+  const std::string none = (dir / "none.msh").string();
+  CHECK(runStats({ours, "--ref", input, "--view-output", none, "-q"}) == 2);
+  CHECK(runStats({ours, "--ref", input, "--h", "1", "-q"}) == 2);
+  CHECK(!fs::exists(none));
 }

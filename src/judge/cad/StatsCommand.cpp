@@ -10,6 +10,7 @@
 
 #include "cad/GmshSession.hpp"
 #include "cad/MeshReader.hpp"
+#include "cad/MshWriter.hpp"
 #include "geometry/analytic/AnalyticModel.hpp"
 #include "judge/AnalyticReference.hpp"
 #include "judge/JudgeReport.hpp"
@@ -23,7 +24,7 @@ constexpr int kSuccess = 0;
 constexpr int kFailure = 2;
 
 struct StatsOptions {
-  std::string mesh, ref, surface, report;
+  std::string mesh, ref, surface, report, viewOutput;
   JudgeOptions judge;
   double refSize = 0.0;
   int verbosity = 1;
@@ -59,7 +60,7 @@ StatsOptions parse(int argc, char** argv) {
     if (i + 1 >= argc) throw std::invalid_argument("option " + option + " needs a value");
     return argv[++i];
   };
-  bool haveS = false;
+  bool haveS = false, haveH = false;
   for (; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {
@@ -70,6 +71,12 @@ StatsOptions parse(int argc, char** argv) {
       o.surface = value(a);
     } else if (a == "--report") {
       o.report = value(a);
+    } else if (a == "--view-output") {
+      o.viewOutput = value(a);
+    } else if (a == "--h") {
+      o.judge.scale = number(a, value(a));
+      if (!(o.judge.scale > 0)) throw std::invalid_argument("option --h: must be > 0");
+      haveH = true;
     } else if (a == "-s") {
       o.judge.anisotropy = number(a, value(a));
       if (o.judge.anisotropy < 0) throw std::invalid_argument("option -s: must be >= 0");
@@ -104,6 +111,9 @@ StatsOptions parse(int argc, char** argv) {
     throw std::invalid_argument("stats: give exactly one of --ref MODEL and --surface NAME");
   if (o.judge.targetLength > 0 && !haveS)
     throw std::invalid_argument("option --size: the 6D lengths need -s too");
+  if (!o.viewOutput.empty() && !haveS)
+    throw std::invalid_argument("option --view-output: the 6D angles need -s too");
+  if (haveH && !haveS) throw std::invalid_argument("option --h: the 6D figures need -s too");
   return o;
 }
 
@@ -144,6 +154,8 @@ int run(const StatsOptions& o) {
   }
   if (o.verbosity >= 1) printJudgeSummary(std::cout, figures, o.mesh);
   if (!o.report.empty()) writeJudgeJson(o.report, figures, o.mesh);
+  if (!o.viewOutput.empty())
+    writeTriangleSoup(mesh, figures.angle6DPerTriangle, "min 6D angle", o.viewOutput);
   return kSuccess;
 }
 
@@ -156,8 +168,13 @@ std::string statsHelpText() {
          "                     mesh file used as the reference surface\n"
          "  --surface NAME     analytic reference: f1, f2, f3, f4, sphere, torus\n"
          "  --report FILE      write the figures as JSON\n"
-         "  -s S               6D figures with anisotropy S (h = mean bounding-box size)\n"
+         "  -s S               6D figures with anisotropy S (h = mean bounding-box size\n"
+         "                     of the reference, as the remesher's h of a CAD model)\n"
+         "  --h H              h of the 6D figures instead (needs -s): the remesher's\n"
+         "                     options.h of its --report, e.g. for an analytic surface\n"
          "  --size L           6D edge lengths relative to L (needs -s)\n"
+         "  --view-output FILE write the judged mesh with the per-triangle view \"min 6D\n"
+         "                     angle\" (degrees, the remesher's measure; needs -s)\n"
          "  --subdivisions K   K x K samples per triangle (default 8)\n"
          "  --samples N        surface samples (default 16 per triangle, 2e5..4e6)\n"
          "  --ref-size H       size of the CAD reference's guide mesh (default diagonal/100)\n"
