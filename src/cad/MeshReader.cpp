@@ -183,18 +183,42 @@ SurfacePoint CadReference::closestPointFacing(const Vec3& p, const Vec3& facing)
 std::array<Vec3, 3> CadReference::cornerNormals(const Vec3& a, const Vec3& b, const Vec3& c) const {
   const Vec3 n = (b - a).cross(c - a);
   const Vec3 facing = n.squaredNorm() > 0.0 ? n.normalized() : Vec3::Zero();
-  std::size_t index = 0;
-  closest((a + b + c) / 3.0, n.squaredNorm() > 0.0 ? &facing : nullptr, &index);
-  const Patch& patch = *patches_[index];
-  std::array<Vec3, 3> normals;
-  const Vec3* corners[] = {&a, &b, &c};
-  for (int i = 0; i < 3; ++i) {
-    const TriangleTree::Hit hit = patch.tree->closest(*corners[i]);
+  const Vec3 centroid = (a + b + c) / 3.0;
+  std::size_t best = 0;
+  closest(centroid, n.squaredNorm() > 0.0 ? &facing : nullptr, &best);
+  // The centroid alone can pick the wrong patch: a triangle across a fillet
+  // narrower than itself has its centroid nearer the face beside it. The patch
+  // the triangle lies on is the one nearest its centroid and edge midpoints
+  // together, among those that could be (boxes within reach of the triangle).
+  const Vec3 probes[] = {centroid, (a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0};
+  const double reach =
+      std::max({(a - centroid).norm(), (b - centroid).norm(), (c - centroid).norm()}) +
+      (closest(centroid, nullptr).x - centroid).norm() + 2.0 * maxChord_;
+  auto project = [](const Patch& patch, const Vec3& x) {
+    const TriangleTree::Hit hit = patch.tree->closest(x);
     const auto& uv = patch.data->cornerUV[hit.triangle];
     const Vec2 hint =
         hit.barycentric[0] * uv[0] + hit.barycentric[1] * uv[1] + hit.barycentric[2] * uv[2];
-    normals[i] = patch.surface->closestPoint(*corners[i], &hint).n;
+    return patch.surface->closestPoint(x, &hint);
+  };
+  const std::size_t centroidPatch = best;
+  double bestSum = std::numeric_limits<double>::infinity();
+  const double tie = 4.0 * kCoincidentTolerance * model_.box.diagonal();
+  for (std::size_t i = 0; i < patches_.size(); ++i) {
+    const BoundingBox& box = patches_[i]->box;
+    if ((box.min - centroid).cwiseMax(centroid - box.max).cwiseMax(0.0).norm() > reach) continue;
+    double sum = 0.0;
+    for (const Vec3& x : probes) sum += (project(*patches_[i], x).x - x).norm();
+    // Within the tie, the patch found for the centroid (facing the triangle) stays.
+    if (sum < bestSum - tie || (i == centroidPatch && sum <= bestSum + tie)) {
+      bestSum = sum;
+      best = i;
+    }
   }
+  const Patch& patch = *patches_[best];
+  std::array<Vec3, 3> normals;
+  const Vec3* corners[] = {&a, &b, &c};
+  for (int i = 0; i < 3; ++i) normals[i] = project(patch, *corners[i]).n;
   return normals;
 }
 
