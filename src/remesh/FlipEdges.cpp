@@ -138,9 +138,9 @@ void PatchRemesher::pushLinkEdges(Index v) {
 }
 
 void PatchRemesher::pushEarEdges(Index v) {
+  if (!mesh_.isLocked(v)) return;
   mesh_.forEachOutgoing(v, [&](Index h) {
-    const Index w = mesh_.to(h), u = mesh_.from(TriMesh::prev(h));
-    if (!mesh_.isLocked(v) || !mesh_.isLocked(w) || !mesh_.isLocked(u)) return;
+    if (!mesh_.isLocked(mesh_.to(h)) || !mesh_.isLocked(mesh_.from(TriMesh::prev(h)))) return;
     for (const Index e : {h, TriMesh::next(h), TriMesh::prev(h)})
       if (!mesh_.isLockedEdge(e)) pushEdge(mesh_.from(e), mesh_.to(e));
   });
