@@ -175,13 +175,20 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   // ---- curve stage: every curve once, its length the max over its patches ----
   t = Clock::now();
   CurveTargets targets;
+  // The curve stage and its grading run on one thread. A curve's sides query
+  // the faces along it, which the threads of other curves query too, and the
+  // results then depended on the order: once in about ten fresh CI runs,
+  // block.stp's mesh on two threads differed from one thread's, from 1e-11 in
+  // the nodes of curve 445 on (not reproduced in three runs by hand). The patch
+  // stage stays parallel: each patch queries its own face.
+  constexpr int kCurveThreads = 1;
   {
     // One pass over every curve: Gmsh's nodes (`from` empty) or an earlier
     // pass's, with the graded sizes of each patch if any.
     const auto resampleAll = [&](const std::vector<std::vector<CurveNode>>& from,
                                  const std::map<int, GradedSizes>* graded) {
       std::vector<std::vector<CurveNode>> resampled(model.curves.size());
-      parallelFor(model.curves.size(), threads, [&](std::size_t i) {
+      parallelFor(model.curves.size(), kCurveThreads, [&](std::size_t i) {
         const CadCurve& c = model.curves[i];
         if (c.degenerate || c.nodes.size() < 2) return;
         std::vector<CurveNode> nodes;
@@ -220,7 +227,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     // locked edges far longer than the patch's sizes beside them, and the
     // triangles on them are needles.
     const std::map<int, GradedSizes> graded =
-        curveGrading(model, jobByTag, resampled, used, threads);
+        curveGrading(model, jobByTag, resampled, used, kCurveThreads);
     resampled = resampleAll(resampled, &graded);
     long curveNodes = 0;
     // Two nodes at one place would be two Gmsh nodes at one place (gmsh -check:
