@@ -175,12 +175,12 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   // ---- curve stage: every curve once, its length the max over its patches ----
   t = Clock::now();
   CurveTargets targets;
-  // The curve stage and its grading run on one thread. A curve's sides query
-  // the faces along it, which the threads of other curves query too, and the
-  // results then depended on the order: once in about ten fresh CI runs,
-  // block.stp's mesh on two threads differed from one thread's, from 1e-11 in
-  // the nodes of curve 445 on (not reproduced in three runs by hand). The patch
-  // stage stays parallel: each patch queries its own face.
+  // The curve stage and its grading run on one thread. In one fresh-clone CI
+  // run (28c142e) block.stp's mesh on two threads differed from one thread's,
+  // from 1e-11 in the nodes of curve 445 on; three runs by hand did not repeat
+  // it. Presumably the order matters: a curve's sides query the faces along
+  // it, which the threads of other curves query too. The patch stage stays
+  // parallel: each patch queries its own face.
   constexpr int kCurveThreads = 1;
   {
     // One pass over every curve: Gmsh's nodes (`from` empty) or an earlier
