@@ -195,7 +195,7 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   return v;
 }
 
-double PatchRemesher::collapseQuality(Index h, double maxLength) {
+double PatchRemesher::collapseQuality(Index h, double maxLength, double targetFactor) {
   const Index a = mesh_.from(h), b = mesh_.to(h);
   if (mesh_.isLocked(a) || !mesh_.canCollapse(h)) {
     ++stats_.collapseRefusedTopology;
@@ -214,8 +214,8 @@ double PatchRemesher::collapseQuality(Index h, double maxLength) {
     const Index p = mesh_.to(e), r = mesh_.from(TriMesh::prev(e));
     const Vec3 &pp = mesh_.position(p), &pr = mesh_.position(r);
     const Vec3 &np = mesh_.normal(p), &nr = mesh_.normal(r);
-    if (metric_.length(vb.x, vb.n, pp, np) > std::min(maxLength, 1.5 * targetOf(b, p)) ||
-        metric_.length(vb.x, vb.n, pr, nr) > std::min(maxLength, 1.5 * targetOf(b, r))) {
+    if (metric_.length(vb.x, vb.n, pp, np) > std::min(maxLength, targetFactor * targetOf(b, p)) ||
+        metric_.length(vb.x, vb.n, pr, nr) > std::min(maxLength, targetFactor * targetOf(b, r))) {
       tooLong = true;
       return;
     }

@@ -7,6 +7,7 @@
 //       collapse edges for removing angles < theta_min
 //     split edges for removing angles >= theta_max
 //   smooth all vertices; collapse edges for removing angles < theta_min  (ours)
+//   move the vertices of angles < theta_min / 2 to raise them             (ours)
 #include "remesh/PatchRemesher.hpp"
 
 namespace remesh6d {
@@ -26,6 +27,7 @@ void PatchRemesher::optimizing() {
   // and collapses would remove. One more sweep of each removes them.
   smoothAllVertices();
   collapseSmallAngles();
+  rescueBadTriangles();
 }
 
 // An edge is too short below L / 2; a collapse must not make an edge longer than

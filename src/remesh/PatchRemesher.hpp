@@ -61,8 +61,9 @@ class PatchRemesher {
   // kept vertex would exceed maxLength; FLIPEDGES after.
   bool collapseEdge(Index h, double maxLength);
   // The smallest 6D angle of the faces left by removing from(h) onto to(h), or -1
-  // when topology or the length bound forbids it (cheap: no surface queries).
-  double collapseQuality(Index h, double maxLength);
+  // when topology or the length bound forbids it (cheap: no surface queries):
+  // no edge left longer than maxLength or targetFactor times its local target.
+  double collapseQuality(Index h, double maxLength, double targetFactor = 1.5);
   bool collapseOnto(Index h);  // removes from(h): inversion and fold tests, then commits
 
   // ---- optimizing phases (Optimizing.cpp, Smoothing.cpp) ----------------------
@@ -71,6 +72,12 @@ class PatchRemesher {
   void splitLargeAngles();
   void smoothAllVertices();
   bool smoothVertex(Index v);
+  // After OPTIMIZING: max-min moves of the vertices of bad triangles
+  // (BadTriangleRescue.cpp).
+  void rescueBadTriangles();
+  bool raiseSmallestAngle(Index v);
+  bool collapseNeedle(Index f);
+  double worstCosineAround(Index v, const Vec3& x, const Vec3& n) const;
 
   // ---- local target lengths (SizeField.cpp) -----------------------------------
   void initSizes();
@@ -105,6 +112,7 @@ class PatchRemesher {
   bool recordTouched_ = false;
   std::vector<Index> ring_;      // scratch: a vertex's outgoing half-edges
   std::vector<double> ringCos_;  // scratch: normalCos of the faces of ring_
+  std::vector<Index> rescue_;    // scratch: the vertices of bad triangles
   // Vertices whose neighbourhood changed since they were last smoothed: smoothing
   // an unchanged neighbourhood again would reject the same move, so it is skipped.
   std::vector<std::uint8_t> dirty_;

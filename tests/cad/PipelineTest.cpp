@@ -271,6 +271,19 @@ TEST_CASE("pipeline: no ear of three curve nodes is left on screw.step's cone st
   CHECK(found);
 }
 
+TEST_CASE("pipeline: the vertices of bad triangles are moved until no angle is below 15 deg") {
+  // At this size OPTIMIZING left a 3.9-degree triangle on the fillet's side
+  // (measured), whose vertex the barycentric smoothing could not move: the
+  // centroid lay on the wrong side of the small angle. BadTriangleRescue.cpp.
+  const fs::path dir = test::scratchDir("rescue");
+  GmshSession session(0);
+  const CadRemeshSummary s =
+      remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/cylinder_small_fillet.brep",
+                    (dir / "fillet.msh").string(), coarse(0.05, 2));
+  CHECK(s.degraded.empty());
+  CHECK(s.minAngleDeg >= 15.0);
+}
+
 // Issue 3, item 8 on the fast models of cad_inputs (the big ones are in
 // docs/cad_models.md): mesh on every entity, nodes on their entities, curves
 // as chains, closed solids watertight, no inverted triangle.

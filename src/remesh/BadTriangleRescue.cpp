@@ -1,0 +1,154 @@
+// After OPTIMIZING (ours, not the paper's): the vertices of the triangles still
+// below theta_min / 2 are moved to raise the smallest 6D angle of their faces.
+//
+// The paper's smoothing moves a vertex towards the 6D centroid of its faces and
+// keeps the move only when it helps; next to a CAD corner or a curve whose nodes
+// are spaced unlike L, the centroid is often on the wrong side of the worst
+// angle, the move is refused, and the bad triangle stays. Here the vertex walks
+// instead: a compass search in its tangent plane (eight directions, the step
+// halved when none helps), each trial snapped onto the surface from the current
+// (u, v), the smallest angle of the ring as the objective (optimisation-based
+// smoothing, as in Freitag and Ollivier-Gooch's max-min smoothing).
+#include <algorithm>
+#include <cmath>
+
+#include "remesh/PatchRemesher.hpp"
+
+namespace remesh6d {
+
+namespace {
+constexpr int kSweeps = 3;             // rounds over the bad triangles left
+constexpr int kDirections = 8;         // compass directions per trial
+constexpr int kMaxTrials = 16;         // trials per vertex (each of kDirections moves)
+constexpr double kFirstStep = 0.25;    // of the shortest 3D edge at the vertex
+constexpr double kLastStep = 0.01;     // the search ends below this step (same unit)
+constexpr double kGain = 1e-12;        // a trial must beat the cosine by more than rounding
+constexpr double kNeedleLength = 2.0;  // the longest edge a needle's collapse may leave / target
+}  // namespace
+
+void PatchRemesher::rescueBadTriangles() {
+  for (int sweep = 0; sweep < kSweeps; ++sweep) {
+    rescue_.clear();
+    for (Index f = 0; f < mesh_.faceSlots(); ++f) {
+      if (!mesh_.faceAlive(f)) continue;
+      const auto t = mesh_.faceVertices(f);
+      if (minAngleCosine(t[0], t[1], t[2]) <= cosHalfMinAngle_) continue;
+      for (const Index v : t)
+        if (!mesh_.isLocked(v) && !mesh_.isBoundaryVertex(v)) rescue_.push_back(v);
+    }
+    if (rescue_.empty()) return;
+    std::sort(rescue_.begin(), rescue_.end());
+    rescue_.erase(std::unique(rescue_.begin(), rescue_.end()), rescue_.end());
+    bool moved = false;
+    for (const Index v : rescue_)
+      if (mesh_.vertexAlive(v) && !mesh_.isLocked(v)) moved = raiseSmallestAngle(v) || moved;
+    for (Index f = 0; f < mesh_.faceSlots(); ++f)
+      if (mesh_.faceAlive(f)) moved = collapseNeedle(f) || moved;
+    if (!moved) return;
+  }
+}
+
+// A needle no move opened: its shortest side is collapsed when every face left
+// has its smallest angle above theta_min / 2, even where that leaves an edge up
+// to kNeedleLength times its local target (OPTIMIZING stops at 1.5).
+bool PatchRemesher::collapseNeedle(Index f) {
+  const auto t = mesh_.faceVertices(f);
+  if (minAngleCosine(t[0], t[1], t[2]) <= cosHalfMinAngle_) return false;
+  Index shortest = TriMesh::kInvalid;
+  double best = INFINITY;
+  for (int i = 0; i < 3; ++i) {
+    const Index h = 3 * f + i;
+    const double l = length(mesh_.from(h), mesh_.to(h));
+    if (l < best) {
+      best = l;
+      shortest = h;
+    }
+  }
+  if (mesh_.isLockedEdge(shortest)) return false;
+  for (const Index e : {shortest, mesh_.opposite(shortest)}) {
+    if (e == TriMesh::kInvalid) continue;
+    if (collapseQuality(e, INFINITY, kNeedleLength) >= 0.5 * minAngle_ && collapseOnto(e))
+      return true;
+  }
+  return false;
+}
+
+// The largest cosine (the smallest angle) of v's faces with v at (x, n).
+double PatchRemesher::worstCosineAround(Index v, const Vec3& x, const Vec3& n) const {
+  double worst = -1.0;
+  mesh_.forEachOutgoing(v, [&](Index h) {
+    const Index b = mesh_.to(h), c = mesh_.from(TriMesh::prev(h));
+    worst = std::max(worst, metric_.minAngleCosine(x, n, mesh_.position(b), mesh_.normal(b),
+                                                   mesh_.position(c), mesh_.normal(c)));
+  });
+  return worst;
+}
+
+bool PatchRemesher::raiseSmallestAngle(Index v) {
+  const TriMesh::Vertex start = mesh_.vertex(v);
+  if (start.n.squaredNorm() == 0.0) return false;  // a conical point: no tangent plane
+  double worst = worstCosineAround(v, start.x, start.n);
+  if (worst <= cosHalfMinAngle_) return false;
+  double shortest = INFINITY;
+  mesh_.forEachOutgoing(v, [&](Index h) {
+    shortest = std::min(shortest, (mesh_.position(mesh_.to(h)) - start.x).norm());
+  });
+  if (!(shortest > 0.0) || !std::isfinite(shortest)) return false;
+  const double minEdge2 = options_.minEdgeLength * options_.minEdgeLength;
+
+  SurfacePoint at{start.x, start.n, start.uv, false};
+  double step = kFirstStep * shortest;
+  for (int trial = 0; trial < kMaxTrials && step > kLastStep * shortest; ++trial) {
+    // A tangent frame at the current point.
+    const Vec3 n = at.n;
+    const Vec3 seed = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+    const Vec3 e1 = n.cross(seed).normalized();
+    const Vec3 e2 = n.cross(e1);
+    SurfacePoint best;
+    double bestWorst = worst - kGain;
+    bool found = false;
+    for (int d = 0; d < kDirections; ++d) {
+      const double phi = 2.0 * kPi * d / kDirections;
+      const Vec3 goal = at.x + step * (std::cos(phi) * e1 + std::sin(phi) * e2);
+      const SurfacePoint q = surface_.closestPoint(goal, &at.uv);
+      if (q.trimmed || q.n.squaredNorm() == 0.0) continue;
+      bool onNeighbour = false;
+      mesh_.forEachOutgoing(v, [&](Index h) {
+        onNeighbour = onNeighbour || (mesh_.position(mesh_.to(h)) - q.x).squaredNorm() < minEdge2;
+      });
+      if (onNeighbour) continue;
+      const double w = worstCosineAround(v, q.x, q.n);
+      if (w < bestWorst) {
+        bestWorst = w;
+        best = q;
+        found = true;
+      }
+    }
+    bool inverted = !found;
+    if (found) {
+      mesh_.forEachOutgoing(v, [&](Index h) {
+        if (inverted) return;
+        const auto& vb = mesh_.vertex(mesh_.to(h));
+        const auto& vc = mesh_.vertex(mesh_.from(TriMesh::prev(h)));
+        inverted = normalCos(best.x, best.uv, vb.x, vb.uv, vc.x, vc.uv) < cosNearlyInverted_;
+      });
+    }
+    if (inverted) {
+      step *= 0.5;
+      continue;
+    }
+    at = best;
+    worst = bestWorst;
+    if (worst <= cosHalfMinAngle_) break;  // good enough: no longer bad
+  }
+  if ((at.x - start.x).squaredNorm() == 0.0) return false;
+  mesh_.move(v, at.x, at.n, at.uv);
+  ++stats_.moves;
+  forgetFacesAround(v);
+  markDirty(v);
+  pushLinkEdges(v);
+  flipEdges();
+  return true;
+}
+
+}  // namespace remesh6d
