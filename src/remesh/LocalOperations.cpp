@@ -52,7 +52,13 @@ double PatchRemesher::normalCos(const Vec3& pa, const Vec2& uva, const Vec3& pb,
                                 const Vec3& pc, const Vec2& uvc) const {
   const Vec3 n = (pb - pa).cross(pc - pa);
   const double len = n.norm();
-  if (!(len > 0.0)) return kDegenerateCos;
+  // A face flat up to rounding has a normal made of rounding errors, which can
+  // pass the inversion test either way: block.stp's plane 204 had a node 7e-16
+  // off a curve chord, and the moves that followed folded its ring across the
+  // chord (crossing the cylinder below).
+  const double longest =
+      std::max({(pb - pa).squaredNorm(), (pc - pa).squaredNorm(), (pc - pb).squaredNorm()});
+  if (!(len > kFlatTolerance * longest)) return kDegenerateCos;
   const Vec2 hint =
       surface_.blendParameters(surface_.blendParameters(uva, uvb, 0.5), uvc, 1.0 / 3.0);
   const SurfacePoint q = surface_.closestPoint((pa + pb + pc) / 3.0, &hint);

@@ -10,6 +10,8 @@
 #include "CadTestUtil.hpp"
 #include "cad/CadRemesher.hpp"
 #include "cad/GmshSession.hpp"
+#include "cad/MeshReader.hpp"
+#include "judge/MeshJudge.hpp"
 
 using namespace remesh6d;
 namespace fs = std::filesystem;
@@ -282,6 +284,25 @@ TEST_CASE("pipeline: the vertices of bad triangles are moved until no angle is b
                     (dir / "fillet.msh").string(), coarse(0.05, 2));
   CHECK(s.degraded.empty());
   CHECK(s.minAngleDeg >= 15.0);
+}
+
+TEST_CASE("pipeline: block.stp's surface mesh does not cross itself") {
+  // 13 triangle pairs crossed at this size, 4 after the rescue of bad triangles
+  // (measured), where plane faces meet
+  // the cylinders below their rims: a node 7e-16 off a curve chord made a face
+  // flat up to rounding, whose normal passed the inversion test by chance, and
+  // its ring later folded across the chord (LocalOperations.cpp, normalCos).
+  const fs::path dir = test::scratchDir("block_crossings");
+  const std::string out = (dir / "block.msh").string();
+  {
+    GmshSession session(0);
+    remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/block.stp", out, coarse(0.05, 2));
+  }
+  GmshSession session(0);
+  const TopologyFigures t = meshTopology(readTriangleMesh(out));
+  CHECK(t.triangles > 100000);
+  CHECK(t.selfIntersections == 0);
+  CHECK(t.boundaryEdges == 0);
 }
 
 // Issue 3, item 8 on the fast models of cad_inputs (the big ones are in
