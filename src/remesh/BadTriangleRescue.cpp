@@ -8,7 +8,8 @@
 // instead: a compass search in its tangent plane (eight directions, the step
 // halved when none helps), each trial snapped onto the surface from the current
 // (u, v), the smallest angle of the ring as the objective (optimisation-based
-// smoothing, as in Freitag and Ollivier-Gooch's max-min smoothing).
+// smoothing, as in Freitag and Ollivier-Gooch's max-min smoothing). A needle that
+// no walk opens is then collapsed, if every face it leaves is good.
 #include <algorithm>
 #include <cmath>
 
