@@ -17,6 +17,9 @@ constexpr double kFlatTolerance = 1e-12;
 constexpr double kNearlyInvertedMarginDeg = 3.0;
 // Below the cosine of every threshold, 180 degrees included.
 constexpr double kDegenerateCos = -2.0;
+// A face whose height is below this fraction of its longest edge is flat up to
+// rounding: its normal is noise (normalCos).
+constexpr double kFlatFaceHeight = 1e-12;
 
 Vec3 arcMidpoint(const Vec3& a, const Vec3& na, const Vec3& b, const Vec3& nb) {
   const Vec3 chord = b - a;
@@ -58,7 +61,7 @@ double PatchRemesher::normalCos(const Vec3& pa, const Vec2& uva, const Vec3& pb,
   // chord (crossing the cylinder below).
   const double longest =
       std::max({(pb - pa).squaredNorm(), (pc - pa).squaredNorm(), (pc - pb).squaredNorm()});
-  if (!(len > kFlatTolerance * longest)) return kDegenerateCos;
+  if (!(len > kFlatFaceHeight * longest)) return kDegenerateCos;
   const Vec2 hint =
       surface_.blendParameters(surface_.blendParameters(uva, uvb, 0.5), uvc, 1.0 / 3.0);
   const SurfacePoint q = surface_.closestPoint((pa + pb + pc) / 3.0, &hint);

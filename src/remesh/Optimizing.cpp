@@ -7,7 +7,8 @@
 //       collapse edges for removing angles < theta_min
 //     split edges for removing angles >= theta_max
 //   smooth all vertices; collapse edges for removing angles < theta_min  (ours)
-//   move the vertices of angles < theta_min / 2 to raise them             (ours)
+//   move the vertices of angles < theta_min / 2 to raise them; collapse
+//   the needles left when every face they leave is good                   (ours)
 #include "remesh/PatchRemesher.hpp"
 
 namespace remesh6d {
