@@ -95,7 +95,6 @@ bool PatchRemesher::raiseSmallestAngle(Index v) {
     shortest = std::min(shortest, (mesh_.position(mesh_.to(h)) - start.x).norm());
   });
   if (!(shortest > 0.0) || !std::isfinite(shortest)) return false;
-  const double minEdge2 = options_.minEdgeLength * options_.minEdgeLength;
 
   SurfacePoint at{start.x, start.n, start.uv, false};
   double step = kFirstStep * shortest;
@@ -113,11 +112,7 @@ bool PatchRemesher::raiseSmallestAngle(Index v) {
       const Vec3 goal = at.x + step * (std::cos(phi) * e1 + std::sin(phi) * e2);
       const SurfacePoint q = surface_.closestPoint(goal, &at.uv);
       if (q.trimmed || q.n.squaredNorm() == 0.0) continue;
-      bool onNeighbour = false;
-      mesh_.forEachOutgoing(v, [&](Index h) {
-        onNeighbour = onNeighbour || (mesh_.position(mesh_.to(h)) - q.x).squaredNorm() < minEdge2;
-      });
-      if (onNeighbour) continue;
+      if (landsOnNeighbour(v, q.x)) continue;
       const double w = worstCosineAround(v, q.x, q.n);
       if (w < bestWorst) {
         bestWorst = w;

@@ -120,6 +120,15 @@ double PatchRemesher::length(Index a, Index b) const {
   return metric_.length(mesh_.position(a), mesh_.normal(a), mesh_.position(b), mesh_.normal(b));
 }
 
+bool PatchRemesher::landsOnNeighbour(Index v, const Vec3& x) const {
+  bool near = false;
+  mesh_.forEachOutgoing(v, [&](Index h) {
+    near = near || (mesh_.position(mesh_.to(h)) - x).squaredNorm() <
+                       options_.minEdgeLength * options_.minEdgeLength;
+  });
+  return near;
+}
+
 double PatchRemesher::faceMinAngle(Index f) const {
   const auto t = mesh_.faceVertices(f);
   return minAngle(t[0], t[1], t[2]);

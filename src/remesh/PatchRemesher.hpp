@@ -50,6 +50,8 @@ class PatchRemesher {
   // The four lifted points lie in one plane of R^6 (up to rounding).
   bool isFlatQuad(Index a, Index b, Index c, Index d) const;
   double faceMinAngle(Index f) const;
+  // v moved to x would lie within the smallest edge length of a neighbour.
+  bool landsOnNeighbour(Index v, const Vec3& x) const;
 
  private:
   // ---- local operations with their geometric checks (LocalOperations.cpp) -----

@@ -105,12 +105,7 @@ bool PatchRemesher::smoothVertex(Index v) {
   // Towards a trim curve the move would end on it, onto a degenerate bound on
   // a neighbour (see splitEdge).
   if (q.trimmed) return false;
-  bool onNeighbour = false;
-  mesh_.forEachOutgoing(v, [&](Index h) {
-    onNeighbour = onNeighbour || (mesh_.position(mesh_.to(h)) - q.x).squaredNorm() <
-                                     options_.minEdgeLength * options_.minEdgeLength;
-  });
-  if (onNeighbour) return false;
+  if (landsOnNeighbour(v, q.x)) return false;
 
   // The cheap test first: the angles (see the top of the file).
   double after = -1.0;
