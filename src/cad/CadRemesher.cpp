@@ -8,11 +8,13 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "cad/CadExtraction.hpp"
+#include "cad/CornerRepair.hpp"
 #include "cad/CurveGrading.hpp"
 #include "cad/GmshCurve.hpp"
 #include "cad/GmshSession.hpp"
@@ -254,50 +256,67 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   // ---- patch stage ----
   t = Clock::now();
   std::vector<long> kept(jobs.size(), 0);
-  for (int round = 0; round < 4; ++round) {
-    std::vector<std::map<int, std::vector<CurveNode>>> extras(jobs.size());
-    parallelFor(jobs.size(), threads, [&](std::size_t i) {
-      extras[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag),
-                           [&] { return jobs[i]->conform(targets); });
-    });
-    // A chain node a patch could not remove goes onto the curve for every patch
-    // sharing it: conformity first, the curve's spacing second.
-    bool changed = false;
-    for (std::size_t i = 0; i < jobs.size(); ++i)
-      for (const auto& [curve, nodes] : extras[i]) {
-        auto& target = targets[curve];
-        for (const CurveNode& n : nodes) {
-          if (std::any_of(target.begin(), target.end(),
-                          [&](const CurveNode& m) { return m.x == n.x; }))
-            continue;
-          // A target node a hair away from the kept one (a resampled node next
-          // to an old node) would become a second Gmsh node at the same place:
-          // the kept node takes its place instead.
-          const auto near =
-              std::find_if(target.begin() + 1, target.end() - 1, [&](const CurveNode& m) {
-                return (m.x - n.x).norm() <= 1e-9 * model.box.diagonal();
-              });
-          if (near != target.end() - 1) {
-            *near = n;
+  // Conforms the patches `which` (indices into jobs) to the targets.
+  const auto conformAll = [&](const std::vector<std::size_t>& which) {
+    for (int round = 0; round < 4; ++round) {
+      std::vector<std::map<int, std::vector<CurveNode>>> extras(which.size());
+      parallelFor(which.size(), threads, [&](std::size_t w) {
+        const std::size_t i = which[w];
+        extras[w] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag),
+                             [&] { return jobs[i]->conform(targets); });
+      });
+      // A chain node a patch could not remove goes onto the curve for every patch
+      // sharing it: conformity first, the curve's spacing second.
+      bool changed = false;
+      for (std::size_t w = 0; w < which.size(); ++w)
+        for (const auto& [curve, nodes] : extras[w]) {
+          const std::size_t i = which[w];
+          auto& target = targets[curve];
+          for (const CurveNode& n : nodes) {
+            if (std::any_of(target.begin(), target.end(),
+                            [&](const CurveNode& m) { return m.x == n.x; }))
+              continue;
+            // A target node a hair away from the kept one (a resampled node next
+            // to an old node) would become a second Gmsh node at the same place:
+            // the kept node takes its place instead.
+            const auto near =
+                std::find_if(target.begin() + 1, target.end() - 1, [&](const CurveNode& m) {
+                  return (m.x - n.x).norm() <= 1e-9 * model.box.diagonal();
+                });
+            if (near != target.end() - 1) {
+              *near = n;
+              kept[i] += 1;
+              changed = true;
+              continue;
+            }
+            const auto at = std::upper_bound(target.begin() + 1, target.end() - 1, n.t,
+                                             [](double v, const CurveNode& m) { return v < m.t; });
+            target.insert(at, n);
             kept[i] += 1;
             changed = true;
-            continue;
           }
-          const auto at = std::upper_bound(target.begin() + 1, target.end() - 1, n.t,
-                                           [](double v, const CurveNode& m) { return v < m.t; });
-          target.insert(at, n);
-          kept[i] += 1;
-          changed = true;
         }
-      }
-    if (!changed) break;
-  }
+      if (!changed) break;
+    }
+  };
+  std::vector<std::size_t> all(jobs.size());
+  std::iota(all.begin(), all.end(), 0);
+  conformAll(all);
 
   std::vector<RemeshStats> stats(jobs.size());
-  parallelFor(jobs.size(), threads, [&](std::size_t i) {
-    stats[i] = gmshCall("surface " + std::to_string(jobs[i]->patch().tag),
-                        [&] { return jobs[i]->remesh(used); });
-  });
+  const auto remeshAll = [&](const std::vector<std::size_t>& which) {
+    parallelFor(which.size(), threads, [&](std::size_t w) {
+      const std::size_t i = which[w];
+      stats[i] += gmshCall("surface " + std::to_string(jobs[i]->patch().tag),
+                           [&] { return jobs[i]->remesh(used); });
+    });
+  };
+  remeshAll(all);
+  const CornerRepairCounts repair =
+      repairCornerNeedles(jobs, targets, model, used, threads, stats, [&](const auto& which) {
+        conformAll(which);
+        remeshAll(which);
+      });
   summary.patchSeconds = since(t);
 
   // ---- per-patch results and quality (no Gmsh writes yet) ----
@@ -359,7 +378,12 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
          std::to_string(summary.triangles) + " triangles, smallest / mean 6D angle " +
          fixed(summary.minAngleDeg, 1) + " / " + fixed(summary.meanMinAngleDeg, 1) + " deg, " +
          std::to_string(summary.degraded.size()) + " below the quality asked (" +
-         fixed(summary.patchSeconds) + " s on " + std::to_string(threads) + " threads)");
+         fixed(summary.patchSeconds) + " s on " + std::to_string(threads) + " threads)" +
+         (repair.splits + repair.undone > 0
+              ? "; corner repair: " + std::to_string(repair.splits) + " curve edges split in " +
+                    std::to_string(repair.rounds) + " rounds, " + std::to_string(repair.undone) +
+                    " undone"
+              : ""));
 
   // ---- stitch, volume, write ----
   t = Clock::now();

@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "metric/Metric6D.hpp"
 #include "report/MeshQuality.hpp"
 
 namespace remesh6d {
@@ -61,6 +62,10 @@ void splitPinchedVertices(std::vector<TriMesh::Vertex>& vertices,
     }
   }
 }
+
+// A curve's first edge at a CAD point may be this many times the finest curve
+// edge there: the ratio that halving leaves between the edges along the curve.
+constexpr double kNeedleSideRatio = 2.0;
 
 }  // namespace
 
@@ -171,12 +176,109 @@ RemeshStats PatchJob::remesh(const RemeshOptions& options) {
   // edge first turns the fans into a triangulation of the curve nodes. Only
   // then: on the small fillet of cylinder_small_fillet the extra pass lowers
   // the share of good triangles from 94% to 85% (measured).
+  std::map<int, std::vector<Vec3>> chainX;
+  for (const auto& [tag, chain] : chains_)
+    for (const TriMesh::Index v : chain) chainX[tag].push_back(mesh_.position(v));
   RemeshStats stats;
   const QualitySummary start = summarizeQuality(mesh_, options.normalWeight(), options.targetLength,
                                                 surface_.get(), options.inversionAngleDeg);
   if (start.inverted > 0) stats = flipAllEdges(mesh_, *surface_, options);
   stats += remeshPatch(mesh_, *surface_, options);
+  findChains(chainX);
   return stats;
+}
+
+void PatchJob::findChains(const std::map<int, std::vector<Vec3>>& positions) {
+  std::map<std::array<double, 3>, std::vector<TriMesh::Index>> at;
+  for (TriMesh::Index v = 0; v < mesh_.vertexSlots(); ++v)
+    if (mesh_.vertexAlive(v) && mesh_.isLocked(v)) {
+      const Vec3& x = mesh_.position(v);
+      at[{x[0], x[1], x[2]}].push_back(v);
+    }
+  for (auto& [tag, chain] : chains_) {
+    const std::vector<Vec3>& xs = positions.at(tag);
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const auto found = at.find({xs[i][0], xs[i][1], xs[i][2]});
+      if (found == at.end()) throw std::runtime_error("a curve node left its chain");
+      chain[i] = found->second.front();
+      // A pinched vertex has copies at one place: the one joined to its chain neighbour.
+      if (found->second.size() > 1 && i > 0)
+        for (const TriMesh::Index c : found->second)
+          if (mesh_.findHalfedge(chain[i - 1], c) != TriMesh::kInvalid ||
+              mesh_.findHalfedge(c, chain[i - 1]) != TriMesh::kInvalid)
+            chain[i] = c;
+    }
+  }
+}
+
+std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& options) const {
+  struct ChainEdge {
+    int curve;
+    std::size_t k;
+  };
+  std::map<std::pair<TriMesh::Index, TriMesh::Index>, ChainEdge> chainEdges;
+  for (const auto& [tag, chain] : chains_)
+    for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+      chainEdges[{chain[k], chain[k + 1]}] = ChainEdge{tag, k};
+      chainEdges[{chain[k + 1], chain[k]}] = ChainEdge{tag, k};
+    }
+  std::unordered_set<long> pointNodes;
+  for (const auto& pt : model_->points) pointNodes.insert(static_cast<long>(pt.node));
+  const auto isCorner = [&](TriMesh::Index v) {
+    return mesh_.vertex(v).tag >= 0 && pointNodes.count(mesh_.vertex(v).tag) > 0;
+  };
+  const Metric6D metric(options.normalWeight());
+  // Per corner: its shortest chain edge (6D).
+  std::unordered_map<TriMesh::Index, double> finestChainEdge;
+  for (const auto& [tag, chain] : chains_)
+    for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+      const TriMesh::Index a = chain[k], b = chain[k + 1];
+      const double len =
+          metric.length(mesh_.position(a), mesh_.normal(a), mesh_.position(b), mesh_.normal(b));
+      for (const TriMesh::Index v : {a, b})
+        if (isCorner(v)) {
+          const auto [it, fresh] = finestChainEdge.emplace(v, len);
+          if (!fresh) it->second = std::min(it->second, len);
+        }
+    }
+  const double badCos = std::cos(0.5 * options.minAngleDeg * kDegree);
+  const double shortest = std::max(options.minEdgeLength, 1e-9 * options.targetLength);
+  std::vector<CurveEdgeSplit> out;
+  for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f) {
+    if (!mesh_.faceAlive(f)) continue;
+    const auto t = mesh_.faceVertices(f);
+    double l[3];
+    for (int i = 0; i < 3; ++i) {
+      const TriMesh::Index a = t[i], b = t[(i + 1) % 3];
+      l[i] = metric.squaredLength(mesh_.position(a), mesh_.normal(a), mesh_.position(b),
+                                  mesh_.normal(b));
+    }
+    if (Metric6D::minAngleCosineFromSquares(l[0], l[1], l[2]) <= badCos) continue;
+    for (int i = 0; i < 3; ++i) {
+      const double side = std::sqrt(l[i]);
+      if (side < 2.0 * shortest) continue;
+      // Only a curve's first edge at a CAD point, against a finer curve there:
+      // along a strip narrower than the floor, which the curve stage chose not
+      // to follow, every edge would be split round after round (fridge_opened:
+      // +64% triangles), and at a cusp (two tangent curves) at every scale.
+      const TriMesh::Index a = t[i], b = t[(i + 1) % 3];
+      bool mismatch = false;
+      for (const TriMesh::Index corner : {a, b}) {
+        if (!isCorner(corner)) continue;
+        const auto finest = finestChainEdge.find(corner);
+        mismatch |= finest != finestChainEdge.end() && side > kNeedleSideRatio * finest->second;
+      }
+      if (!mismatch) continue;
+      const auto e = chainEdges.find({t[i], t[(i + 1) % 3]});
+      if (e == chainEdges.end()) continue;
+      const auto& chain = chains_.at(e->second.curve);
+      const auto& ts = chainT_.at(e->second.curve);
+      const std::size_t k = e->second.k;
+      out.push_back(CurveEdgeSplit{e->second.curve, ts[k], ts[k + 1], mesh_.position(chain[k]),
+                                   mesh_.position(chain[k + 1])});
+    }
+  }
+  return out;
 }
 
 }  // namespace remesh6d

@@ -17,6 +17,13 @@ namespace remesh6d {
 // Resampled nodes of every curve, by curve tag (ends: the CAD points).
 using CurveTargets = std::map<int, std::vector<CurveNode>>;
 
+// A curve edge to split: the curve and its ends (parameter and position).
+struct CurveEdgeSplit {
+  int curve = 0;
+  double t0 = 0.0, t1 = 0.0;
+  Vec3 x0 = Vec3::Zero(), x1 = Vec3::Zero();
+};
+
 class PatchJob {
  public:
   PatchJob(const CadPatch& patch, const CadModelData& model);
@@ -34,7 +41,35 @@ class PatchJob {
   // Locks the corners and runs remeshPatch.
   RemeshStats remesh(const RemeshOptions& options);
 
+  // The sides of triangles below theta_min / 2 that are a curve's first edge at
+  // a CAD point and more than twice (6D) the shortest curve edge at that point:
+  // the locked side of a needle, which no patch operation shortens
+  // (CornerRepair). In a wedge between a curve that its other side samples
+  // finely and a coarse one, the coarse one's first edges (block.stp's plane
+  // 411: 0.25 against 0.04).
+  std::vector<CurveEdgeSplit> needleCurveEdges(const RemeshOptions& options) const;
+
+  // The mesh and chains, to go back to when a repair round folds the patch.
+  struct Saved {
+    TriMesh mesh;
+    std::map<int, std::vector<TriMesh::Index>> chains;
+    std::map<int, std::vector<double>> chainT;
+  };
+  Saved save() const { return Saved{mesh_, chains_, chainT_}; }
+  void restore(Saved saved) {
+    mesh_ = std::move(saved.mesh);
+    chains_ = std::move(saved.chains);
+    chainT_ = std::move(saved.chainT);
+  }
+
+  // Whether the patch has a chain along `curve`.
+  bool hasChain(int curve) const { return chains_.count(curve) > 0; }
+
  private:
+  // remeshPatch renumbers the vertices (TriMesh::compact, sortForLocality):
+  // the chains are found again by their positions, which locked vertices keep.
+  void findChains(const std::map<int, std::vector<Vec3>>& positions);
+
   const CadPatch* patch_;
   const CadModelData* model_;
   std::unique_ptr<GmshSurface> surface_;

@@ -286,6 +286,20 @@ TEST_CASE("pipeline: the vertices of bad triangles are moved until no angle is b
   CHECK(s.minAngleDeg >= 15.0);
 }
 
+TEST_CASE("pipeline: a curve coarser than its neighbour at a CAD point is split there") {
+  // One patch stayed below the quality asked at this size: needles at corners
+  // where one curve's first edge was several times its neighbour's (measured;
+  // CornerRepair.cpp). The repair splits those edges and remeshes again.
+  const fs::path dir = test::scratchDir("corner_repair");
+  GmshSession session(0);
+  const CadRemeshSummary s = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/pump_carter.stp",
+                                           (dir / "pump.msh").string(), coarse(0.05, 2));
+  CHECK(s.degraded.empty());
+  long inverted = 0;
+  for (const CadPatchSummary& p : s.patches) inverted += p.quality.inverted;
+  CHECK(inverted == 0);
+}
+
 TEST_CASE("pipeline: block.stp's surface mesh does not cross itself") {
   // 13 triangle pairs crossed at this size, 4 after the rescue of bad triangles
   // (measured), where plane faces meet
@@ -296,7 +310,10 @@ TEST_CASE("pipeline: block.stp's surface mesh does not cross itself") {
   const std::string out = (dir / "block.msh").string();
   {
     GmshSession session(0);
-    remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/block.stp", out, coarse(0.05, 2));
+    const CadRemeshSummary s =
+        remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/block.stp", out, coarse(0.05, 2));
+    // 131 patches below the quality asked before the corner repair, 51 after (measured).
+    CHECK(s.degraded.size() < 100);
   }
   GmshSession session(0);
   const TopologyFigures t = meshTopology(readTriangleMesh(out));

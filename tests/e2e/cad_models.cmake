@@ -24,7 +24,7 @@ set(models
 # curved fillets, cusps, faces narrower than L / 8, and a few patches with one to
 # three bad triangles.
 set(degraded block.stp capot.brep crankarm.brep fridge_opened.brep hammer.iges m6_screw.step
-  mambo_s34.step pump_carter.stp t20_data.step)
+  mambo_s34.step t20_data.step)
 # --volume fails (measured): "A segment and a facet intersect". On
 # fridge_opened the hinge plates touch the body face to face without being
 # glued, and Gmsh's own volume mesh fails there too (overlapping facets); on

@@ -1,0 +1,41 @@
+// After the patch stage: where a curve meets a finer one at a CAD point (a
+// wedge between a curve that its other side samples finely and a coarse one,
+// block.stp's plane 411: 0.25 against 0.04), the triangles at the corner are
+// needles whose long side is a locked curve edge, which no patch operation
+// shortens. The curve stage's floor (L / 8) stops its grading short of such
+// spacings. The repair splits those curve edges on their curves and remeshes
+// the patches along them again, round after round.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "cad/CadModelData.hpp"
+#include "cad/PatchStage.hpp"
+
+namespace remesh6d {
+
+// Rounds of the repair: each halves the curve edges it finds, and the new
+// nodes can make needles at the far corners of the patches along the curve.
+// On block.stp the curves split per round: 256, 236, 145, 93, 30, 9, 2, 2
+// (measured, default options).
+inline constexpr int kCornerRepairRounds = 8;
+
+// Splits, on patches below the quality asked, the curve edges that
+// PatchJob::needleCurveEdges finds, and calls `rerun` (conform, then remesh)
+// on every patch along a split curve. A round that folds a patch (more
+// inverted triangles or crossing pairs than before it) is undone, and that
+// patch's curves are split no more. Deterministic whatever `threads`.
+struct CornerRepairCounts {
+  long splits = 0;  // curve edges split, in the rounds kept
+  int rounds = 0;   // rounds kept
+  int undone = 0;   // rounds undone
+};
+
+CornerRepairCounts repairCornerNeedles(
+    std::vector<std::unique_ptr<PatchJob>>& jobs, CurveTargets& targets, const CadModelData& model,
+    const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
+    const std::function<void(const std::vector<std::size_t>&)>& rerun);
+
+}  // namespace remesh6d
