@@ -30,6 +30,7 @@ CornerRepairCounts repairCornerNeedles(
   };
   CornerRepairCounts counts;
   std::set<int> frozen;
+  std::vector<long> foldsOf(jobs.size(), -1);  // per patch, once measured
   for (int repair = 0; repair < kCornerRepairRounds; ++repair) {
     std::vector<std::vector<CurveEdgeSplit>> found(jobs.size());
     parallelFor(jobs.size(), threads, [&](std::size_t i) {
@@ -63,17 +64,18 @@ CornerRepairCounts repairCornerNeedles(
       if (std::any_of(split.begin(), split.end(), [&](int c) { return jobs[i]->hasChain(c); }))
         again.push_back(i);
     std::vector<PatchJob::Saved> saved(again.size());
-    std::vector<long> foldedBefore(again.size());
     parallelFor(again.size(), threads, [&](std::size_t w) {
       saved[w] = jobs[again[w]]->save();
-      foldedBefore[w] = folds(again[w]);
+      if (foldsOf[again[w]] < 0) foldsOf[again[w]] = folds(again[w]);
     });
     const std::vector<RemeshStats> statsBefore = stats;
     rerun(again);
+    std::vector<long> after(again.size());
+    parallelFor(again.size(), threads, [&](std::size_t w) { after[w] = folds(again[w]); });
     std::vector<char> folded(again.size(), 0);
-    parallelFor(again.size(), threads,
-                [&](std::size_t w) { folded[w] = folds(again[w]) > foldedBefore[w]; });
+    for (std::size_t w = 0; w < again.size(); ++w) folded[w] = after[w] > foldsOf[again[w]];
     if (std::none_of(folded.begin(), folded.end(), [](char f) { return f != 0; })) {
+      for (std::size_t w = 0; w < again.size(); ++w) foldsOf[again[w]] = after[w];
       counts.splits += splits;
       ++counts.rounds;
       continue;
