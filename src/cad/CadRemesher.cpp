@@ -313,7 +313,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   };
   remeshAll(all);
   const CornerRepairCounts repair =
-      repairCornerNeedles(jobs, targets, model, used, threads, stats, [&](const auto& which) {
+      repairCornerNeedles(jobs, targets, model, used, threads, stats, kept, [&](const auto& which) {
         conformAll(which);
         remeshAll(which);
       });

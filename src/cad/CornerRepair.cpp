@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include "cad/GmshCurve.hpp"
@@ -13,29 +14,41 @@
 
 namespace remesh6d {
 
+namespace {
+
+// What a round must not add to a patch: inverted triangles, crossing pairs.
+struct Folds {
+  long inverted = -1, crossings = -1;  // -1: not measured yet
+  bool worseThan(const Folds& o) const { return inverted > o.inverted || crossings > o.crossings; }
+};
+
+}  // namespace
+
 CornerRepairCounts repairCornerNeedles(
     std::vector<std::unique_ptr<PatchJob>>& jobs, CurveTargets& targets, const CadModelData& model,
     const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
-    const std::function<void(const std::vector<std::size_t>&)>& rerun) {
+    std::vector<long>& kept, const std::function<void(const std::vector<std::size_t>&)>& rerun) {
   std::map<int, const CadCurve*> curveByTag;
   for (const CadCurve& c : model.curves) curveByTag[c.tag] = &c;
-  // Inverted triangles and crossing pairs: what a round must not add to a patch.
-  const auto folds = [&](std::size_t i) {
-    const long inverted = gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] {
+  const auto measure = [&](std::size_t i) {
+    Folds f;
+    f.inverted = gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] {
       return summarizeQuality(jobs[i]->mesh(), options.normalWeight(), options.targetLength,
                               &jobs[i]->surface(), options.inversionAngleDeg)
           .inverted;
     });
-    return inverted + meshTopology(soupOf(jobs[i]->mesh())).selfIntersections;
+    f.crossings = countSelfIntersections(soupOf(jobs[i]->mesh()));
+    return f;
   };
   CornerRepairCounts counts;
   std::set<int> frozen;
-  std::vector<long> foldsOf(jobs.size(), -1);  // per patch, once measured
-  for (int repair = 0; repair < kCornerRepairRounds; ++repair) {
+  std::vector<Folds> foldsOf(jobs.size());
+  while (counts.rounds < kCornerRepairRounds && counts.undone < kCornerRepairRounds) {
+    // The angles alone: a patch's inverted triangles are no needle to split.
     std::vector<std::vector<CurveEdgeSplit>> found(jobs.size());
     parallelFor(jobs.size(), threads, [&](std::size_t i) {
-      const auto q = faceMinAngles(jobs[i]->mesh(), options.normalWeight());
-      if (!qualityReached(QualitySummary{}, q, options.minAngleDeg))
+      const auto angles = faceMinAngles(jobs[i]->mesh(), options.normalWeight());
+      if (!qualityReached(QualitySummary{}, angles, options.minAngleDeg))
         found[i] = jobs[i]->needleCurveEdges(options);
     });
     const CurveTargets before = targets;
@@ -43,12 +56,14 @@ CornerRepairCounts repairCornerNeedles(
     long splits = 0;
     for (const auto& list : found)
       for (const CurveEdgeSplit& e : list) {
-        if (frozen.count(e.curve)) continue;
-        auto& target = targets[e.curve];
+        const auto curve = targets.find(e.curve);
+        if (frozen.count(e.curve) || curve == targets.end() || curve->second.size() < 2) continue;
+        std::vector<CurveNode>& target = curve->second;
         const double hint = 0.5 * (e.t0 + e.t1);
         const auto at = std::upper_bound(target.begin() + 1, target.end() - 1, hint,
                                          [](double v, const CurveNode& m) { return v < m.t; });
-        // Only an edge of the current targets, once.
+        // Only an edge of the current targets, once (both patches along a
+        // curve may report it; the positions also check a closed curve's last edge).
         if ((at - 1)->x != e.x0 || at->x != e.x1) continue;
         const CurvePoint mid = gmshCall("curve " + std::to_string(e.curve), [&] {
           return GmshCurve(*curveByTag.at(e.curve)).closestPoint(0.5 * (e.x0 + e.x1), &hint);
@@ -59,35 +74,55 @@ CornerRepairCounts repairCornerNeedles(
         ++splits;
       }
     if (split.empty()) break;
-    std::vector<std::size_t> again;
+    std::vector<std::size_t> rerunPatches;
     for (std::size_t i = 0; i < jobs.size(); ++i)
       if (std::any_of(split.begin(), split.end(), [&](int c) { return jobs[i]->hasChain(c); }))
-        again.push_back(i);
-    std::vector<PatchJob::Saved> saved(again.size());
-    parallelFor(again.size(), threads, [&](std::size_t w) {
-      saved[w] = jobs[again[w]]->save();
-      if (foldsOf[again[w]] < 0) foldsOf[again[w]] = folds(again[w]);
+        rerunPatches.push_back(i);
+    std::vector<PatchJob::Saved> saved(rerunPatches.size());
+    parallelFor(rerunPatches.size(), threads, [&](std::size_t w) {
+      saved[w] = jobs[rerunPatches[w]]->save();
+      if (foldsOf[rerunPatches[w]].inverted < 0)
+        foldsOf[rerunPatches[w]] = measure(rerunPatches[w]);
     });
     const std::vector<RemeshStats> statsBefore = stats;
-    rerun(again);
-    std::vector<long> after(again.size());
-    parallelFor(again.size(), threads, [&](std::size_t w) { after[w] = folds(again[w]); });
-    std::vector<char> folded(again.size(), 0);
-    for (std::size_t w = 0; w < again.size(); ++w) folded[w] = after[w] > foldsOf[again[w]];
-    if (std::none_of(folded.begin(), folded.end(), [](char f) { return f != 0; })) {
-      for (std::size_t w = 0; w < again.size(); ++w) foldsOf[again[w]] = after[w];
+    const std::vector<long> keptBefore = kept;
+    // A round is undone when it folds a patch, when a patch kept a node that
+    // changes a curve no one split (its other patch would not follow: a crack),
+    // or when it throws; the curves of the patches involved are split no more.
+    std::vector<char> bad(rerunPatches.size(), 0);
+    std::vector<Folds> after(rerunPatches.size());
+    bool failed = false;
+    try {
+      rerun(rerunPatches);
+      parallelFor(rerunPatches.size(), threads, [&](std::size_t w) {
+        const std::size_t i = rerunPatches[w];
+        after[w] = measure(i);
+        bad[w] = after[w].worseThan(foldsOf[i]) || !jobs[i]->conformsTo(targets, split);
+      });
+      const auto same = [](const std::vector<CurveNode>& a, const std::vector<CurveNode>& b) {
+        return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                          [](const CurveNode& p, const CurveNode& q) { return p.x == q.x; });
+      };
+      for (const auto& [tag, nodes] : targets)
+        if (!split.count(tag) && !same(nodes, before.at(tag))) failed = true;
+    } catch (const std::exception&) {
+      failed = true;
+    }
+    if (!failed && std::none_of(bad.begin(), bad.end(), [](char b) { return b != 0; })) {
+      for (std::size_t w = 0; w < rerunPatches.size(); ++w) foldsOf[rerunPatches[w]] = after[w];
       counts.splits += splits;
       ++counts.rounds;
       continue;
     }
     ++counts.undone;
-    for (std::size_t w = 0; w < again.size(); ++w) {
-      if (folded[w])
-        for (const int c : jobs[again[w]]->patch().curves) frozen.insert(c);
-      jobs[again[w]]->restore(std::move(saved[w]));
+    for (std::size_t w = 0; w < rerunPatches.size(); ++w) {
+      if (bad[w] || failed)
+        for (const int c : jobs[rerunPatches[w]]->patch().curves) frozen.insert(c);
+      jobs[rerunPatches[w]]->restore(std::move(saved[w]));
     }
     targets = before;
     stats = statsBefore;
+    kept = keptBefore;
   }
   return counts;
 }

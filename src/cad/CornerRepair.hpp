@@ -18,24 +18,27 @@ namespace remesh6d {
 
 // Rounds of the repair: each halves the curve edges it finds, and the new
 // nodes can make needles at the far corners of the patches along the curve.
-// On block.stp the curves split per round: 256, 236, 145, 93, 30, 9, 2, 2
-// (measured, default options).
+// On block.stp (default options) 856 curve edges are split in 8 rounds, the
+// last ones still splitting 2 (measured).
 inline constexpr int kCornerRepairRounds = 8;
 
-// Splits, on patches below the quality asked, the curve edges that
-// PatchJob::needleCurveEdges finds, and calls `rerun` (conform, then remesh)
-// on every patch along a split curve. A round that folds a patch (more
-// inverted triangles or crossing pairs than before it) is undone, and that
-// patch's curves are split no more. Deterministic whatever `threads`.
 struct CornerRepairCounts {
   long splits = 0;  // curve edges split, in the rounds kept
   int rounds = 0;   // rounds kept
   int undone = 0;   // rounds undone
 };
 
+// Splits, on patches below the quality asked, the curve edges that
+// PatchJob::needleCurveEdges finds, and calls `rerun` (conform, then remesh)
+// on every patch along a split curve. A round that folds a patch (more
+// inverted triangles or more crossing pairs than before it), that changes a
+// curve no one split, or that throws is undone (meshes, targets, `stats` and
+// `kept` restored), and that patch's curves are split no more. At most
+// kCornerRepairRounds rounds kept and as many undone. Deterministic whatever
+// `threads`.
 CornerRepairCounts repairCornerNeedles(
     std::vector<std::unique_ptr<PatchJob>>& jobs, CurveTargets& targets, const CadModelData& model,
     const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
-    const std::function<void(const std::vector<std::size_t>&)>& rerun);
+    std::vector<long>& kept, const std::function<void(const std::vector<std::size_t>&)>& rerun);
 
 }  // namespace remesh6d

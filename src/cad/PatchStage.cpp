@@ -199,16 +199,37 @@ void PatchJob::findChains(const std::map<int, std::vector<Vec3>>& positions) {
     const std::vector<Vec3>& xs = positions.at(tag);
     for (std::size_t i = 0; i < xs.size(); ++i) {
       const auto found = at.find({xs[i][0], xs[i][1], xs[i][2]});
-      if (found == at.end()) throw std::runtime_error("a curve node left its chain");
+      if (found == at.end())
+        throw std::runtime_error("surface " + std::to_string(patch_->tag) + ": a node of curve " +
+                                 std::to_string(tag) + " left its chain while remeshing");
       chain[i] = found->second.front();
-      // A pinched vertex has copies at one place: the one joined to its chain neighbour.
-      if (found->second.size() > 1 && i > 0)
-        for (const TriMesh::Index c : found->second)
-          if (mesh_.findHalfedge(chain[i - 1], c) != TriMesh::kInvalid ||
-              mesh_.findHalfedge(c, chain[i - 1]) != TriMesh::kInvalid)
-            chain[i] = c;
+    }
+    // A pinched vertex has copies at one place: the one joined to its chain
+    // neighbour (the next one for the first node, as when the chains were built).
+    const auto joined = [&](TriMesh::Index a, TriMesh::Index b) {
+      return mesh_.findHalfedge(a, b) != TriMesh::kInvalid ||
+             mesh_.findHalfedge(b, a) != TriMesh::kInvalid;
+    };
+    for (std::size_t i = 0; i < chain.size() && chain.size() > 1; ++i) {
+      const auto& copies = at.at({xs[i][0], xs[i][1], xs[i][2]});
+      if (copies.size() < 2) continue;
+      const TriMesh::Index neighbour = i > 0 ? chain[i - 1] : chain[1];
+      for (const TriMesh::Index c : copies)
+        if (joined(neighbour, c)) chain[i] = c;
     }
   }
+}
+
+bool PatchJob::conformsTo(const CurveTargets& targets, const std::set<int>& curves) const {
+  for (const auto& [tag, chain] : chains_) {
+    if (!curves.count(tag)) continue;
+    const auto target = targets.find(tag);
+    if (target == targets.end()) continue;
+    if (target->second.size() != chain.size()) return false;
+    for (std::size_t i = 0; i < chain.size(); ++i)
+      if (mesh_.position(chain[i]) != target->second[i].x) return false;
+  }
+  return true;
 }
 
 std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& options) const {
@@ -256,7 +277,7 @@ std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& opti
     if (Metric6D::minAngleCosineFromSquares(l[0], l[1], l[2]) <= badCos) continue;
     for (int i = 0; i < 3; ++i) {
       const double side = std::sqrt(l[i]);
-      if (side < 2.0 * shortest) continue;
+      if (side < 2.0 * shortest) continue;  // both halves stay above the shortest edge
       // Only a curve's first edge at a CAD point, against a finer curve there:
       // along a strip narrower than the floor, which the curve stage chose not
       // to follow, every edge would be split round after round (fridge_opened:

@@ -5,6 +5,7 @@
 #include <array>
 #include <map>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include "cad/CadModelData.hpp"
@@ -64,6 +65,9 @@ class PatchJob {
 
   // Whether the patch has a chain along `curve`.
   bool hasChain(int curve) const { return chains_.count(curve) > 0; }
+
+  // Whether the chains along `curves` have exactly their nodes in `targets`.
+  bool conformsTo(const CurveTargets& targets, const std::set<int>& curves) const;
 
  private:
   // remeshPatch renumbers the vertices (TriMesh::compact, sortForLocality):

@@ -207,6 +207,8 @@ bool pierces(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const V
 // meet in a segment from v; it reaches past v only if the edge of one opposite
 // v pierces the other. Edge neighbours and coplanar overlaps are folds, which
 // the normal deviation counts, not crossings.
+}  // namespace
+
 long countSelfIntersections(const TriangleSoup& mesh) {
   const TriangleTree tree(mesh.points, mesh.triangles);
   std::vector<int> candidates;
@@ -236,8 +238,6 @@ long countSelfIntersections(const TriangleSoup& mesh) {
   }
   return pairs;
 }
-
-}  // namespace
 
 TopologyFigures meshTopology(const TriangleSoup& mesh) {
   TopologyFigures f;

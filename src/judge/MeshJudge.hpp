@@ -122,6 +122,9 @@ struct JudgeFigures {
 // Topology alone (no reference needed).
 TopologyFigures meshTopology(const TriangleSoup& mesh);
 
+// Pairs of triangles that cross (meshTopology's selfIntersections) alone.
+long countSelfIntersections(const TriangleSoup& mesh);
+
 // Throws std::invalid_argument when the reference has no surface or the mesh
 // has a triangle index out of range.
 JudgeFigures judgeMesh(const TriangleSoup& mesh, const JudgeReference& reference,
