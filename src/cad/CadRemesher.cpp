@@ -312,7 +312,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     });
   };
   remeshAll(all);
-  const CornerRepairCounts repair =
+  const CornerRepairCounts& repair = summary.cornerRepair =
       repairCornerNeedles(jobs, targets, model, used, threads, stats, kept, [&](const auto& which) {
         conformAll(which);
         remeshAll(which);

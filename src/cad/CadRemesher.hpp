@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cad/CadLoader.hpp"
+#include "cad/CornerRepair.hpp"
 #include "geometry/Vec.hpp"
 #include "remesh/RemeshOptions.hpp"
 #include "remesh/RemeshStats.hpp"
@@ -55,6 +56,7 @@ struct CadRemeshSummary {
   std::vector<CadPatchSummary> patches;  // in surface tag order
   std::vector<int> degraded;             // tags of patches below the quality asked
   RemeshStats stats;
+  CornerRepairCounts cornerRepair;
   int threads = 1;
   double loadSeconds = 0, initialMeshSeconds = 0, extractSeconds = 0, curveSeconds = 0,
          patchSeconds = 0, stitchSeconds = 0, volumeSeconds = 0, writeSeconds = 0, totalSeconds = 0;

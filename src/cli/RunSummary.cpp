@@ -43,6 +43,9 @@ void printSummary(std::ostream& out, const RunSummary& s) {
   if (s.stats.flipGuardHits > 0) out << ", flip guard hit " << s.stats.flipGuardHits << " times";
   if (s.stats.splitGuardHits > 0) out << ", split guard hit " << s.stats.splitGuardHits << " times";
   out << "\n";
+  if (s.cornerSplits + s.cornerUndone > 0)
+    out << "Info    : corner repair: " << s.cornerSplits << " curve edges split in "
+        << s.cornerRounds << " rounds, " << s.cornerUndone << " undone\n";
   out << "Info    : time";
   double total = 0.0;
   for (const auto& [name, t] : s.phaseSeconds) {
@@ -94,6 +97,10 @@ void writeJsonReport(const std::string& file, const std::string& path, const Run
       << ", \"collapse_fold\": " << r.collapseRefusedFold
       << ", \"flip_length\": " << r.flipRefusedLength << ", \"flip_deferred\": " << r.flipDeferred
       << "},\n";
+    if (s.cad)
+      f << "  \"corner_repair\": {\"curve_edges_split\": " << s.cornerSplits
+        << ", \"rounds\": " << s.cornerRounds << ", \"rounds_undone\": " << s.cornerUndone
+        << "},\n";
     f << "  \"seconds\": {";
     for (std::size_t i = 0; i < s.phaseSeconds.size(); ++i)
       f << (i ? ", " : "") << "\"" << s.phaseSeconds[i].first << "\": " << s.phaseSeconds[i].second;

@@ -19,6 +19,10 @@ struct RunSummary {
   QualitySummary quality;
   bool lengthPercentiles = true;  // false when summed over patches (min, max, fraction only)
   RemeshStats stats;
+  // CAD runs: the corner repair's curve edges split, rounds kept and undone.
+  bool cad = false;
+  long cornerSplits = 0;
+  int cornerRounds = 0, cornerUndone = 0;
   long initialTriangles = 0;
   std::vector<std::pair<std::string, double>> phaseSeconds;  // in run order
   bool qualityReached = true;

@@ -118,6 +118,10 @@ int runCad(const CommandLine& cl) {
   s.options = r.used;
   s.initialTriangles = r.initialTriangles;
   s.stats = r.stats;
+  s.cad = true;
+  s.cornerSplits = r.cornerRepair.splits;
+  s.cornerRounds = r.cornerRepair.rounds;
+  s.cornerUndone = r.cornerRepair.undone;
   s.lengthPercentiles = false;
   QualitySummary& q = s.quality;
   q.triangles = r.triangles;

@@ -295,6 +295,8 @@ TEST_CASE("pipeline: a curve coarser than its neighbour at a CAD point is split 
   const CadRemeshSummary s = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/pump_carter.stp",
                                            (dir / "pump.msh").string(), coarse(0.05, 2));
   CHECK(s.degraded.empty());
+  CHECK(s.cornerRepair.splits >= 1);
+  CHECK(s.cornerRepair.undone == 0);
   long inverted = 0;
   for (const CadPatchSummary& p : s.patches) inverted += p.quality.inverted;
   CHECK(inverted == 0);
