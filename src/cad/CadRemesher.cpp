@@ -312,11 +312,12 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     });
   };
   remeshAll(all);
-  const CornerRepairCounts& repair = summary.cornerRepair =
+  summary.cornerRepair =
       repairCornerNeedles(jobs, targets, model, used, threads, stats, kept, [&](const auto& which) {
         conformAll(which);
         remeshAll(which);
       });
+  const CornerRepairCounts& repair = summary.cornerRepair;
   summary.patchSeconds = since(t);
 
   // ---- per-patch results and quality (no Gmsh writes yet) ----

@@ -18,8 +18,8 @@ namespace remesh6d {
 
 // Rounds of the repair: each halves the curve edges it finds, and the new
 // nodes can make needles at the far corners of the patches along the curve.
-// On block.stp (default options) 856 curve edges are split in 8 rounds, the
-// last ones still splitting 2 (measured).
+// On block.stp (default options) 856 curve edges are split in 8 rounds, and
+// one more round is undone (measured, `-v 1`).
 inline constexpr int kCornerRepairRounds = 8;
 
 struct CornerRepairCounts {

@@ -70,7 +70,9 @@ constexpr double kNeedleSideRatio = 2.0;
 }  // namespace
 
 PatchJob::PatchJob(const CadPatch& patch, const CadModelData& model)
-    : patch_(&patch), model_(&model), surface_(std::make_unique<GmshSurface>(patch)) {}
+    : patch_(&patch), model_(&model), surface_(std::make_unique<GmshSurface>(patch)) {
+  for (const auto& pt : model.points) pointNodes_.insert(pt.node);
+}
 
 std::map<int, std::vector<CurveNode>> PatchJob::conform(const CurveTargets& targets) {
   const CadPatch& p = *patch_;
@@ -164,12 +166,8 @@ std::map<int, std::vector<CurveNode>> PatchJob::conform(const CurveTargets& targ
 RemeshStats PatchJob::remesh(const RemeshOptions& options) {
   // CAD points stay: they are corners of the patch (conformChain locked the
   // chains; a pole or an isolated point has no chain).
-  std::unordered_set<std::size_t> pointNodes;
-  for (const auto& pt : model_->points) pointNodes.insert(pt.node);
   for (TriMesh::Index v = 0; v < mesh_.vertexSlots(); ++v)
-    if (mesh_.vertexAlive(v) && mesh_.vertex(v).tag >= 0 &&
-        pointNodes.count(static_cast<std::size_t>(mesh_.vertex(v).tag)))
-      mesh_.lockVertex(v);
+    if (mesh_.vertexAlive(v) && isCadPoint(v)) mesh_.lockVertex(v);
   // conformChain split the coarse initial boundary edges at the curve nodes:
   // each split edge left a fan from the opposite vertex, and where one still
   // folded (the walk in conformChain could not clear it) FLIPEDGES on every
@@ -243,11 +241,6 @@ std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& opti
       chainEdges[{chain[k], chain[k + 1]}] = ChainEdge{tag, k};
       chainEdges[{chain[k + 1], chain[k]}] = ChainEdge{tag, k};
     }
-  std::unordered_set<long> pointNodes;
-  for (const auto& pt : model_->points) pointNodes.insert(static_cast<long>(pt.node));
-  const auto isCorner = [&](TriMesh::Index v) {
-    return mesh_.vertex(v).tag >= 0 && pointNodes.count(mesh_.vertex(v).tag) > 0;
-  };
   const Metric6D metric(options.normalWeight());
   // Per corner: its shortest chain edge (6D).
   std::unordered_map<TriMesh::Index, double> finestChainEdge;
@@ -257,7 +250,7 @@ std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& opti
       const double len =
           metric.length(mesh_.position(a), mesh_.normal(a), mesh_.position(b), mesh_.normal(b));
       for (const TriMesh::Index v : {a, b})
-        if (isCorner(v)) {
+        if (isCadPoint(v)) {
           const auto [it, fresh] = finestChainEdge.emplace(v, len);
           if (!fresh) it->second = std::min(it->second, len);
         }
@@ -285,7 +278,7 @@ std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& opti
       const TriMesh::Index a = t[i], b = t[(i + 1) % 3];
       bool mismatch = false;
       for (const TriMesh::Index corner : {a, b}) {
-        if (!isCorner(corner)) continue;
+        if (!isCadPoint(corner)) continue;
         const auto finest = finestChainEdge.find(corner);
         mismatch |= finest != finestChainEdge.end() && side > kNeedleSideRatio * finest->second;
       }

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <unordered_set>
 #include <vector>
 
 #include "cad/CadModelData.hpp"
@@ -73,10 +74,16 @@ class PatchJob {
   // remeshPatch renumbers the vertices (TriMesh::compact, sortForLocality):
   // the chains are found again by their positions, which locked vertices keep.
   void findChains(const std::map<int, std::vector<Vec3>>& positions);
+  // Whether v is the node of a CAD point (a corner of the patch).
+  bool isCadPoint(TriMesh::Index v) const {
+    const int tag = mesh_.vertex(v).tag;
+    return tag >= 0 && pointNodes_.count(static_cast<std::size_t>(tag)) > 0;
+  }
 
   const CadPatch* patch_;
   const CadModelData* model_;
   std::unique_ptr<GmshSurface> surface_;
+  std::unordered_set<std::size_t> pointNodes_;  // Gmsh node tags of the model's CAD points
   TriMesh mesh_;
   bool built_ = false;
   // Current chain (vertex indices and t) of each boundary curve.
