@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "judge/MeshJudge.hpp"
 #include "metric/Metric6D.hpp"
 #include "report/MeshQuality.hpp"
 
@@ -66,6 +67,13 @@ void splitPinchedVertices(std::vector<TriMesh::Vertex>& vertices,
 // A curve's first edge at a CAD point may be this many times the finest curve
 // edge there: the ratio that halving leaves between the edges along the curve.
 constexpr double kNeedleSideRatio = 2.0;
+
+// The retry of a patch whose triangles cross: splits may not make faces more
+// than 80 degrees off the surface normal. With the stricter rule on every
+// patch of the 20 models (default options), 5 degrees left block.stp 24
+// crossing pairs inside patches and fridge_opened 17, 10 left none, 15 left
+// fridge_opened 7 (measured).
+constexpr double kFoldRetryGuardDeg = 10.0;
 
 }  // namespace
 
@@ -181,7 +189,30 @@ RemeshStats PatchJob::remesh(const RemeshOptions& options) {
   const QualitySummary start = summarizeQuality(mesh_, options.normalWeight(), options.targetLength,
                                                 surface_.get(), options.inversionAngleDeg);
   if (start.inverted > 0) stats = flipAllEdges(mesh_, *surface_, options);
-  stats += remeshPatch(mesh_, *surface_, options);
+  // A split across a small fillet may stand its new faces almost across the
+  // surface (up to the 90-degree test), and their neighbours then fold over
+  // them: triangles that cross each other inside one patch, which the normal
+  // test does not see and Gmsh's volume mesher rejects (block.stp's torus
+  // fillets of radius 0.5: 37 crossing pairs). Such a patch is remeshed again
+  // from the same start with the split rule kFoldRetryGuardDeg stricter, and
+  // the result with fewer crossings kept. Not for every patch: the stricter
+  // rule on all of them left 106 patches of the 20 models below the quality
+  // asked instead of 101; the retry alone, 99 (block.stp 59 -> 57).
+  TriMesh before = mesh_;
+  RemeshStats first = remeshPatch(mesh_, *surface_, options);
+  const long crossings = countSelfIntersections(soupOf(mesh_));
+  if (crossings > 0) {
+    std::swap(before, mesh_);
+    RemeshOptions guarded = options;
+    guarded.splitGuardDeg = kFoldRetryGuardDeg;
+    const RemeshStats second = remeshPatch(mesh_, *surface_, guarded);
+    if (countSelfIntersections(soupOf(mesh_)) < crossings)
+      first = second;
+    else
+      std::swap(before, mesh_);
+    first.foldRetries = 1;
+  }
+  stats += first;
   findChains(chainX);
   return stats;
 }

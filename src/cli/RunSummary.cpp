@@ -42,6 +42,8 @@ void printSummary(std::ostream& out, const RunSummary& s) {
       << s.stats.collapses << " collapses, " << s.stats.moves << " moves";
   if (s.stats.flipGuardHits > 0) out << ", flip guard hit " << s.stats.flipGuardHits << " times";
   if (s.stats.splitGuardHits > 0) out << ", split guard hit " << s.stats.splitGuardHits << " times";
+  if (s.stats.foldRetries > 0)
+    out << ", " << s.stats.foldRetries << " patches remeshed again for crossing triangles";
   out << "\n";
   if (s.cornerSplits + s.cornerUndone > 0)
     out << "Info    : corner repair: " << s.cornerSplits << " curve edges split in "
@@ -87,7 +89,8 @@ void writeJsonReport(const std::string& file, const std::string& path, const Run
     f << "  \"operations\": {\"flips\": " << s.stats.flips << ", \"splits\": " << s.stats.splits
       << ", \"collapses\": " << s.stats.collapses << ", \"moves\": " << s.stats.moves
       << ", \"flip_guard_hits\": " << s.stats.flipGuardHits
-      << ", \"split_guard_hits\": " << s.stats.splitGuardHits << "},\n";
+      << ", \"split_guard_hits\": " << s.stats.splitGuardHits
+      << ", \"fold_retries\": " << s.stats.foldRetries << "},\n";
     const RemeshStats& r = s.stats;
     f << "  \"refused\": {\"split_inverted\": " << r.splitRefusedInverted
       << ", \"split_trimmed\": " << r.splitRefusedTrimmed

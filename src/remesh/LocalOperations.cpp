@@ -41,6 +41,7 @@ PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const Remesh
       options_(options),
       metric_(options.normalWeight()),
       cosInversion_(std::cos(options.inversionAngleDeg * kDegree)),
+      cosSplitGuard_(std::cos((options.inversionAngleDeg - options.splitGuardDeg) * kDegree)),
       cosNearlyInverted_(
           std::cos((options.inversionAngleDeg -
                     std::min(kNearlyInvertedMarginDeg, 0.5 * options.inversionAngleDeg)) *
@@ -171,7 +172,8 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   // split; refining the neighbours first usually makes it possible later. An old
   // face inverted already may be split into inverted faces, but not into worse
   // ones: splitting inverted faces at will spread them (m6_screw.step's thread,
-  // surface 9: 850 inverted faces at the end, 3 with this rule).
+  // surface 9: 850 inverted faces at the end, 3 with this rule). With
+  // options.splitGuardDeg the threshold is that much stricter.
   // The new faces' normal cosines, kept for the cache: face (p, v, c) seen from
   // v is (v, c, p), face (v, r, c) is (v, r, c); stored as (to, after-to, cos).
   struct NewFace {
@@ -190,7 +192,7 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
     const double cosPqc = normalCos(p.x, p.uv, q.x, q.uv, c.x, c.uv);
     const double cosQrc = normalCos(q.x, q.uv, r.x, r.uv, c.x, c.uv);
     const double after = std::min(cosPqc, cosQrc);
-    if (after < cosInversion_ && after < std::min(before, cosInversion_)) {
+    if (after < cosSplitGuard_ && after < std::min(before, cosSplitGuard_)) {
       ++stats_.splitRefusedInverted;
       return TriMesh::kInvalid;
     }

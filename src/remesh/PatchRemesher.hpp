@@ -100,6 +100,7 @@ class PatchRemesher {
   RemeshOptions options_;
   Metric6D metric_;
   double cosInversion_;
+  double cosSplitGuard_;      // the split rule's threshold: cosInversion_ or stricter
   double cosNearlyInverted_;  // a few degrees inside the inversion threshold
   double longLength_;         // 1.5 L: SAMPLING splits beyond it
   double shortLength_;        // L / 2: OPTIMIZING collapses below it

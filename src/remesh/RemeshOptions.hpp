@@ -12,7 +12,12 @@ struct RemeshOptions {
   int collapseIterations = 2;       // J of Fig. 8
   int smoothIterations = 3;         // K of Fig. 8
   double inversionAngleDeg = 90.0;  // Section 4.1 inverted-face threshold
-  double relaxation = 0.5;          // smoothing step towards the barycentre
+  // SAMPLING refuses a split whose new faces stand more than inversionAngleDeg
+  // - splitGuardDeg off the surface normal (and worse than the face split). 0
+  // is the paper's rule; the CAD patch stage retries a patch whose triangles
+  // cross each other with a guard (PatchJob::remesh).
+  double splitGuardDeg = 0.0;
+  double relaxation = 0.5;  // smoothing step towards the barycentre
   // hmin (3D, as MMG's -hmin): edges shorter than 2 hmin are never split, so the
   // mesh stops refining at singular points (a cone's apex, a pole), where the
   // normal turns fully around within any distance and 6D lengths never shrink.

@@ -12,6 +12,7 @@ struct RemeshStats {
   std::int64_t moves = 0;
   std::int64_t flipGuardHits = 0;   // FLIPEDGES calls stopped by the flip budget
   std::int64_t splitGuardHits = 0;  // SAMPLING runs stopped by the split budget
+  std::int64_t foldRetries = 0;     // CAD patches remeshed again for crossing triangles
   // Why operations were refused (diagnostics; each a plain counter).
   std::int64_t splitRefusedInverted = 0;     // a new face of the split would be inverted
   std::int64_t splitRefusedTrimmed = 0;      // the midpoint is off the face or on a vertex
@@ -31,6 +32,7 @@ struct RemeshStats {
     moves += o.moves;
     flipGuardHits += o.flipGuardHits;
     splitGuardHits += o.splitGuardHits;
+    foldRetries += o.foldRetries;
     splitRefusedInverted += o.splitRefusedInverted;
     splitRefusedTrimmed += o.splitRefusedTrimmed;
     collapseRefusedTopology += o.collapseRefusedTopology;

@@ -324,6 +324,56 @@ TEST_CASE("pipeline: block.stp's surface mesh does not cross itself") {
   CHECK(t.boundaryEdges == 0);
 }
 
+// Pairs of crossing triangles inside each surface of a written mesh, summed.
+long crossingsWithinSurfaces(const std::string& msh) {
+  gmsh::open(msh);
+  std::vector<std::size_t> ids;
+  std::vector<double> xyz, param;
+  gmsh::model::mesh::getNodes(ids, xyz, param, -1, -1, true, false);
+  std::map<std::size_t, int> index;
+  TriangleSoup nodes;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    index[ids[i]] = static_cast<int>(i);
+    nodes.points.emplace_back(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+  }
+  gmsh::vectorpair surfaces;
+  gmsh::model::getEntities(surfaces, 2);
+  long crossings = 0;
+  for (const auto& [dim, tag] : surfaces) {
+    std::vector<std::size_t> elementTags, nodeTags;
+    gmsh::model::mesh::getElementsByType(2, elementTags, nodeTags, tag);
+    TriangleSoup soup;
+    soup.points = nodes.points;
+    for (std::size_t k = 0; k + 2 < nodeTags.size(); k += 3)
+      soup.triangles.push_back(
+          {index.at(nodeTags[k]), index.at(nodeTags[k + 1]), index.at(nodeTags[k + 2])});
+    crossings += countSelfIntersections(soup);
+  }
+  return crossings;
+}
+
+TEST_CASE("pipeline: a patch whose triangles cross is remeshed again with the stricter split") {
+  // fridge_opened at the default options: 392 pairs of crossing triangles
+  // inside 8 patches (the corners of fillets of radius 0.2) before the retry
+  // (measured); the hinge plates' faces cross the body's, which they touch
+  // face to face, and those pairs are between surfaces.
+  const fs::path dir = test::scratchDir("fold_retry");
+  const std::string out = (dir / "fridge.msh").string();
+  {
+    GmshSession session(0);
+    CadRemeshOptions o;
+    o.targetTriangles = 20000;
+    o.threads = 2;
+    const CadRemeshSummary s =
+        remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/fridge_opened.brep", out, o);
+    long retries = 0;
+    for (const CadPatchSummary& p : s.patches) retries += p.stats.foldRetries;
+    CHECK(retries >= 1);
+  }
+  GmshSession session(0);
+  CHECK(crossingsWithinSurfaces(out) == 0);
+}
+
 // Issue 3, item 8 on the fast models of cad_inputs (the big ones are in
 // docs/cad_models.md): mesh on every entity, nodes on their entities, curves
 // as chains, closed solids watertight, no inverted triangle.

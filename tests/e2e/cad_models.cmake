@@ -25,11 +25,12 @@ set(models
 # three bad triangles.
 set(degraded block.stp capot.brep crankarm.brep fridge_opened.brep hammer.iges m6_screw.step
   mambo_s34.step t20_data.step)
-# --volume fails (measured): "A segment and a facet intersect". On
-# fridge_opened the hinge plates touch the body face to face without being
-# glued, and Gmsh's own volume mesh fails there too (overlapping facets); on
-# block.stp our surface mesh crosses itself (needles along small fillets'
-# curves, docs/cad_models.md).
+# --volume fails at this size (measured). On fridge_opened the hinge plates
+# touch the body face to face without being glued, and Gmsh's own volume mesh
+# fails there too (overlapping facets). On block.stp our surface mesh does not
+# cross itself, but Gmsh's boundary recovery fails ("Could not recover boundary
+# mesh: error 2") on its needles along small fillets' curves; at the default
+# size it meshes the block (docs/cad_models.md).
 set(volumeFails fridge_opened.brep block.stp)
 set(failures 0)
 
