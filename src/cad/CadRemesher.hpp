@@ -10,6 +10,7 @@
 
 #include "cad/CadLoader.hpp"
 #include "cad/CornerRepair.hpp"
+#include "cad/PatchStage.hpp"
 #include "geometry/Vec.hpp"
 #include "remesh/RemeshOptions.hpp"
 #include "remesh/RemeshStats.hpp"
@@ -42,6 +43,7 @@ struct CadPatchSummary {
   QualitySummary quality;  // triangles, smallest / mean 6D angle, inverted faces, lengths
   bool qualityReached = true;
   double goodFraction = 1.0;  // triangles with smallest 6D angle >= theta_min / 2
+  BadTriangles bad;           // the others, by where they are
   RemeshStats stats;
   long curveNodesKept = 0;  // old chain nodes conformChain could not remove
 };

@@ -261,6 +261,33 @@ bool PatchJob::conformsTo(const CurveTargets& targets, const std::set<int>& curv
   return true;
 }
 
+BadTriangles PatchJob::badTriangles(const RemeshOptions& options) const {
+  const Metric6D metric(options.normalWeight());
+  const double badCos = std::cos(0.5 * options.minAngleDeg * kDegree);
+  BadTriangles bad;
+  for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f) {
+    if (!mesh_.faceAlive(f)) continue;
+    const auto t = mesh_.faceVertices(f);
+    double l[3];  // l[i]: squared 6D side from t[i] to t[i + 1], opposite t[i + 2]
+    for (int i = 0; i < 3; ++i)
+      l[i] = metric.squaredLength(mesh_.position(t[i]), mesh_.normal(t[i]),
+                                  mesh_.position(t[(i + 1) % 3]), mesh_.normal(t[(i + 1) % 3]));
+    if (Metric6D::minAngleCosineFromSquares(l[0], l[1], l[2]) <= badCos) continue;
+    // The smallest angle is at the corner opposite the shortest side; forced
+    // when that corner is a CAD point between two curve edges of the patch.
+    const int shortest = l[0] <= l[1] && l[0] <= l[2] ? 0 : (l[1] <= l[2] ? 1 : 2);
+    const int corner = (shortest + 2) % 3;
+    const TriMesh::Index out = 3 * f + corner, in = TriMesh::prev(out);
+    if (isCadPoint(t[corner]) && mesh_.isLockedEdge(out) && mesh_.isLockedEdge(in))
+      ++bad.atSharpCorners;
+    else if (mesh_.isLocked(t[0]) && mesh_.isLocked(t[1]) && mesh_.isLocked(t[2]))
+      ++bad.onCurves;
+    else
+      ++bad.inside;
+  }
+  return bad;
+}
+
 std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& options) const {
   struct ChainEdge {
     int curve;

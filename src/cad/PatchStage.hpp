@@ -19,6 +19,15 @@ namespace remesh6d {
 // Resampled nodes of every curve, by curve tag (ends: the CAD points).
 using CurveTargets = std::map<int, std::vector<CurveNode>>;
 
+// Where a patch's triangles below theta_min / 2 are: what keeps the patch below
+// the quality asked. A CAD corner of the patch narrower than theta_min / 2 (6D)
+// leaves one such triangle whatever the mesh (its angle there is the corner's);
+// a triangle with every corner on a curve is set by the curve stage (faces
+// narrower than its floor, cusps); the others have a free vertex.
+struct BadTriangles {
+  long atSharpCorners = 0, onCurves = 0, inside = 0;
+};
+
 // A curve edge to split: the curve and its ends (parameter and position).
 struct CurveEdgeSplit {
   int curve = 0;
@@ -50,6 +59,9 @@ class PatchJob {
   // finely and a coarse one, the coarse one's first edges (block.stp's plane
   // 411: 0.25 against 0.04).
   std::vector<CurveEdgeSplit> needleCurveEdges(const RemeshOptions& options) const;
+
+  // Its triangles below theta_min / 2, by where they are.
+  BadTriangles badTriangles(const RemeshOptions& options) const;
 
   // The mesh and chains, to go back to when a repair round folds the patch.
   struct Saved {

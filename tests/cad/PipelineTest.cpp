@@ -374,6 +374,35 @@ TEST_CASE("pipeline: a patch whose triangles cross is remeshed again with the st
   CHECK(crossingsWithinSurfaces(out) == 0);
 }
 
+TEST_CASE("pipeline: a patch below the quality asked says where its bad triangles are") {
+  // t20_data's faces 2 and 10-14 meet an arc at a 3-degree corner and run
+  // nearly tangent to it: at the default options each has 2 triangles in such
+  // corners and 8 with their three corners on the two curves, none inside
+  // (measured). capot's surface 17 has them inside, around one point.
+  const fs::path dir = test::scratchDir("bad_triangles");
+  GmshSession session(0);
+  CadRemeshOptions o;
+  o.targetTriangles = 20000;
+  o.threads = 2;
+  const CadRemeshSummary t20 = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/t20_data.step",
+                                             (dir / "t20.msh").string(), o);
+  REQUIRE(!t20.degraded.empty());
+  for (const CadPatchSummary& p : t20.patches) {
+    if (p.qualityReached) continue;
+    CAPTURE(p.tag);
+    CHECK(p.bad.atSharpCorners >= 1);
+    CHECK(p.bad.onCurves >= 1);
+    CHECK(p.bad.inside == 0);
+    CHECK(p.bad.atSharpCorners + p.bad.onCurves + p.bad.inside ==
+          std::lround((1.0 - p.goodFraction) * static_cast<double>(p.quality.triangles)));
+  }
+  const CadRemeshSummary capot = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/capot.brep",
+                                               (dir / "capot.msh").string(), o);
+  long inside = 0;
+  for (const CadPatchSummary& p : capot.patches) inside += p.bad.inside;
+  CHECK(inside > 0);
+}
+
 // Issue 3, item 8 on the fast models of cad_inputs (the big ones are in
 // docs/cad_models.md): mesh on every entity, nodes on their entities, curves
 // as chains, closed solids watertight, no inverted triangle.
