@@ -350,6 +350,8 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     CadPatchSummary& ps = summary.patches[i];
     ps.tag = sp.tag;
     ps.stats = stats[i];
+    // A patch counts once, whether the corner repair remeshed it again or not.
+    ps.stats.foldRetries = std::min<std::int64_t>(1, ps.stats.foldRetries);
     ps.curveNodesKept = kept[i];
     ps.quality = gmshCall("surface " + std::to_string(sp.tag), [&] {
       return summarizeQuality(mesh, used.normalWeight(), used.targetLength, &jobs[i]->surface(),

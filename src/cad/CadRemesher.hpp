@@ -8,9 +8,9 @@
 #include <utility>
 #include <vector>
 
+#include "cad/BadTriangles.hpp"
 #include "cad/CadLoader.hpp"
 #include "cad/CornerRepair.hpp"
-#include "cad/PatchStage.hpp"
 #include "geometry/Vec.hpp"
 #include "remesh/RemeshOptions.hpp"
 #include "remesh/RemeshStats.hpp"

@@ -69,7 +69,8 @@ void splitPinchedVertices(std::vector<TriMesh::Vertex>& vertices,
 constexpr double kNeedleSideRatio = 2.0;
 
 // The retry of a patch whose triangles cross: splits may not make faces more
-// than 80 degrees off the surface normal. With the stricter rule on every
+// than the inversion angle less this (80 degrees at the default 90) off the
+// surface normal. With the stricter rule on every
 // patch of the 20 models (default options), 5 degrees left block.stp 24
 // crossing pairs inside patches and fridge_opened 17, 10 left none, 15 left
 // fridge_opened 7 (measured).
@@ -194,19 +195,32 @@ RemeshStats PatchJob::remesh(const RemeshOptions& options) {
   // them: triangles that cross each other inside one patch, which the normal
   // test does not see and Gmsh's volume mesher rejects (block.stp's torus
   // fillets of radius 0.5: 37 crossing pairs). Such a patch is remeshed again
-  // from the same start with the split rule kFoldRetryGuardDeg stricter, and
-  // the result with fewer crossings kept. Not for every patch: the stricter
-  // rule on all of them left 106 patches of the 20 models below the quality
-  // asked instead of 101; the retry alone, 99 (block.stp 59 -> 57).
+  // from the same start mesh with the split rule kFoldRetryGuardDeg stricter,
+  // and that result kept when it has fewer crossings and no more inverted
+  // faces. Not for every patch: the stricter rule on all of them left 106
+  // patches of the 20 models below the quality asked instead of 101; the
+  // retry alone, 99 (block.stp 59 -> 57).
   TriMesh before = mesh_;
   RemeshStats first = remeshPatch(mesh_, *surface_, options);
   const long crossings = countSelfIntersections(soupOf(mesh_));
   if (crossings > 0) {
+    const auto inverted = [&] {
+      return summarizeQuality(mesh_, options.normalWeight(), options.targetLength, surface_.get(),
+                              options.inversionAngleDeg)
+          .inverted;
+    };
+    const long invertedFirst = inverted();
     std::swap(before, mesh_);
     RemeshOptions guarded = options;
     guarded.splitGuardDeg = kFoldRetryGuardDeg;
-    const RemeshStats second = remeshPatch(mesh_, *surface_, guarded);
-    if (countSelfIntersections(soupOf(mesh_)) < crossings)
+    bool better = false;
+    RemeshStats second;
+    try {
+      second = remeshPatch(mesh_, *surface_, guarded);
+      better = countSelfIntersections(soupOf(mesh_)) < crossings && inverted() <= invertedFirst;
+    } catch (...) {  // a failed Gmsh query (a std::string) or any other: the first result stands
+    }
+    if (better)
       first = second;
     else
       std::swap(before, mesh_);

@@ -9,6 +9,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "cad/BadTriangles.hpp"
 #include "cad/CadModelData.hpp"
 #include "cad/GmshSurface.hpp"
 #include "mesh/TriMesh.hpp"
@@ -18,15 +19,6 @@ namespace remesh6d {
 
 // Resampled nodes of every curve, by curve tag (ends: the CAD points).
 using CurveTargets = std::map<int, std::vector<CurveNode>>;
-
-// Where a patch's triangles below theta_min / 2 are: what keeps the patch below
-// the quality asked. A CAD corner of the patch narrower than theta_min / 2 (6D)
-// leaves one such triangle whatever the mesh (its angle there is the corner's);
-// a triangle with every corner on a curve is set by the curve stage (faces
-// narrower than its floor, cusps); the others have a free vertex.
-struct BadTriangles {
-  long atSharpCorners = 0, onCurves = 0, inside = 0;
-};
 
 // A curve edge to split: the curve and its ends (parameter and position).
 struct CurveEdgeSplit {
@@ -49,7 +41,9 @@ class PatchJob {
   // the caller can add them to the curve for the other patches.
   std::map<int, std::vector<CurveNode>> conform(const CurveTargets& targets);
 
-  // Locks the corners and runs remeshPatch.
+  // Locks the corners and runs remeshPatch; when the patch's triangles then
+  // cross each other, runs it again from the same start mesh with a stricter
+  // split rule (RemeshOptions::splitGuardDeg) and keeps the better result.
   RemeshStats remesh(const RemeshOptions& options);
 
   // The sides of triangles below theta_min / 2 that are a curve's first edge at

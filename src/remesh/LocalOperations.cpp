@@ -41,7 +41,8 @@ PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const Remesh
       options_(options),
       metric_(options.normalWeight()),
       cosInversion_(std::cos(options.inversionAngleDeg * kDegree)),
-      cosSplitGuard_(std::cos((options.inversionAngleDeg - options.splitGuardDeg) * kDegree)),
+      cosSplitGuard_(
+          std::cos(std::max(0.0, options.inversionAngleDeg - options.splitGuardDeg) * kDegree)),
       cosNearlyInverted_(
           std::cos((options.inversionAngleDeg -
                     std::min(kNearlyInvertedMarginDeg, 0.5 * options.inversionAngleDeg)) *

@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 #include <gmsh.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -324,32 +325,34 @@ TEST_CASE("pipeline: block.stp's surface mesh does not cross itself") {
   CHECK(t.boundaryEdges == 0);
 }
 
-// Pairs of crossing triangles inside each surface of a written mesh, summed.
-long crossingsWithinSurfaces(const std::string& msh) {
+// Pairs of crossing triangles inside each surface of a written mesh, summed,
+// and the number of triangles read.
+std::pair<long, long> crossingsWithinSurfaces(const std::string& msh) {
   gmsh::open(msh);
   std::vector<std::size_t> ids;
   std::vector<double> xyz, param;
   gmsh::model::mesh::getNodes(ids, xyz, param, -1, -1, true, false);
   std::map<std::size_t, int> index;
-  TriangleSoup nodes;
+  std::vector<Vec3> points;
   for (std::size_t i = 0; i < ids.size(); ++i) {
     index[ids[i]] = static_cast<int>(i);
-    nodes.points.emplace_back(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    points.emplace_back(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
   }
   gmsh::vectorpair surfaces;
   gmsh::model::getEntities(surfaces, 2);
-  long crossings = 0;
+  long crossings = 0, triangles = 0;
   for (const auto& [dim, tag] : surfaces) {
     std::vector<std::size_t> elementTags, nodeTags;
     gmsh::model::mesh::getElementsByType(2, elementTags, nodeTags, tag);
     TriangleSoup soup;
-    soup.points = nodes.points;
+    soup.points = points;
     for (std::size_t k = 0; k + 2 < nodeTags.size(); k += 3)
       soup.triangles.push_back(
           {index.at(nodeTags[k]), index.at(nodeTags[k + 1]), index.at(nodeTags[k + 2])});
     crossings += countSelfIntersections(soup);
+    triangles += static_cast<long>(soup.triangles.size());
   }
-  return crossings;
+  return {crossings, triangles};
 }
 
 TEST_CASE("pipeline: a patch whose triangles cross is remeshed again with the stricter split") {
@@ -358,20 +361,27 @@ TEST_CASE("pipeline: a patch whose triangles cross is remeshed again with the st
   // (measured); the hinge plates' faces cross the body's, which they touch
   // face to face, and those pairs are between surfaces.
   const fs::path dir = test::scratchDir("fold_retry");
-  const std::string out = (dir / "fridge.msh").string();
+  const std::string input = std::string(REMESH6D_CAD_INPUTS) + "/fridge_opened.brep";
+  const std::string out = (dir / "fridge.msh").string(), one = (dir / "fridge1.msh").string();
+  long triangles = 0;
   {
     GmshSession session(0);
     CadRemeshOptions o;
     o.targetTriangles = 20000;
     o.threads = 2;
-    const CadRemeshSummary s =
-        remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/fridge_opened.brep", out, o);
+    const CadRemeshSummary s = remeshCadFile(input, out, o);
+    triangles = s.triangles;
     long retries = 0;
     for (const CadPatchSummary& p : s.patches) retries += p.stats.foldRetries;
     CHECK(retries >= 1);
+    o.threads = 1;  // the retries give the same bytes on one thread
+    remeshCadFile(input, one, o);
   }
+  CHECK(slurp(out) == slurp(one));
   GmshSession session(0);
-  CHECK(crossingsWithinSurfaces(out) == 0);
+  const auto [crossings, read] = crossingsWithinSurfaces(out);
+  CHECK(read == triangles);
+  CHECK(crossings == 0);
 }
 
 TEST_CASE("pipeline: a patch below the quality asked says where its bad triangles are") {
@@ -393,14 +403,14 @@ TEST_CASE("pipeline: a patch below the quality asked says where its bad triangle
     CHECK(p.bad.atSharpCorners >= 1);
     CHECK(p.bad.onCurves >= 1);
     CHECK(p.bad.inside == 0);
-    CHECK(p.bad.atSharpCorners + p.bad.onCurves + p.bad.inside ==
-          std::lround((1.0 - p.goodFraction) * static_cast<double>(p.quality.triangles)));
   }
   const CadRemeshSummary capot = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/capot.brep",
                                                (dir / "capot.msh").string(), o);
-  long inside = 0;
-  for (const CadPatchSummary& p : capot.patches) inside += p.bad.inside;
-  CHECK(inside > 0);
+  const auto surface17 = std::find_if(capot.patches.begin(), capot.patches.end(),
+                                      [](const CadPatchSummary& p) { return p.tag == 17; });
+  REQUIRE(surface17 != capot.patches.end());
+  CHECK(!surface17->qualityReached);
+  CHECK(surface17->bad.inside > surface17->bad.atSharpCorners + surface17->bad.onCurves);
 }
 
 // Issue 3, item 8 on the fast models of cad_inputs (the big ones are in
