@@ -199,7 +199,9 @@ RemeshStats PatchJob::remesh(const RemeshOptions& options) {
   // and that result kept when it has fewer crossings and no more inverted
   // faces. Not for every patch: the stricter rule on all of them left 106
   // patches of the 20 models below the quality asked instead of 101; the
-  // retry alone, 99 (block.stp 59 -> 57).
+  // retry alone, 99 (block.stp 59 -> 57). Its price: edges along a fillet that
+  // the stricter rule leaves unsplit (block.stp's surface 326, H 0.16 -> 0.54;
+  // docs/method.md).
   TriMesh before = mesh_;
   RemeshStats first = remeshPatch(mesh_, *surface_, options);
   const long crossings = countSelfIntersections(soupOf(mesh_));
