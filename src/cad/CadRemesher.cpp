@@ -358,7 +358,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
                               used.inversionAngleDeg);
     });
     ps.qualityReached = qualityReached(ps.quality, sp.faceValues, used.minAngleDeg);
-    ps.bad = jobs[i]->badTriangles(used);
+    if (!ps.qualityReached) ps.bad = jobs[i]->badTriangles(used);  // only reported for these
     if (!sp.faceValues.empty())
       ps.goodFraction = static_cast<double>(
                             std::count_if(sp.faceValues.begin(), sp.faceValues.end(),
