@@ -1,5 +1,7 @@
 #include "cad/PatchStage.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -75,6 +77,38 @@ constexpr double kNeedleSideRatio = 2.0;
 // crossing pairs inside patches and fridge_opened 17, 10 left none, 15 left
 // fridge_opened 7 (measured).
 constexpr double kFoldRetryGuardDeg = 10.0;
+// Retries guarded only where triangles crossed, each adding the boxes of the
+// crossings left by the one before, until none are left, before the retry
+// guarded everywhere.
+constexpr int kFoldRetryLocalRounds = 3;
+
+// The bounding boxes of the crossing triangles: where the first retry guards
+// its splits.
+std::vector<GuardBox> boxesAround(const TriangleSoup& soup,
+                                  const std::vector<std::array<int, 2>>& pairs) {
+  std::set<int> triangles;
+  for (const auto& p : pairs) triangles.insert(p.begin(), p.end());
+  std::vector<GuardBox> boxes;
+  for (const int t : triangles) {
+    const Vec3 &a = soup.points[soup.triangles[t][0]], &b = soup.points[soup.triangles[t][1]],
+               &c = soup.points[soup.triangles[t][2]];
+    boxes.push_back({a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)});
+  }
+  return boxes;
+}
+
+// How a retry of a patch with crossing triangles compares: fewest crossings,
+// then fewest edges SAMPLING left over 1.5 L (the guard's unsplit edges, off the
+// surface at their middle), then most good triangles.
+struct RetryOutcome {
+  long crossings, inverted, tooLong;
+  double good;  // share of triangles with a smallest 6D angle >= theta_min / 2
+  bool betterThan(const RetryOutcome& o) const {
+    if (crossings != o.crossings) return crossings < o.crossings;
+    if (tooLong != o.tooLong) return tooLong < o.tooLong;
+    return good > o.good;
+  }
+};
 
 }  // namespace
 
@@ -190,47 +224,74 @@ RemeshStats PatchJob::remesh(const RemeshOptions& options) {
   const QualitySummary start = summarizeQuality(mesh_, options.normalWeight(), options.targetLength,
                                                 surface_.get(), options.inversionAngleDeg);
   if (start.inverted > 0) stats = flipAllEdges(mesh_, *surface_, options);
+  stats += remeshUncrossed(options);
+  findChains(chainX);
+  return stats;
+}
+
+RemeshStats PatchJob::remeshUncrossed(const RemeshOptions& options) {
   // A split across a small fillet may stand its new faces almost across the
   // surface (up to the 90-degree test), and their neighbours then fold over
   // them: triangles that cross each other inside one patch, which the normal
   // test does not see and Gmsh's volume mesher rejects (block.stp's torus
   // fillets of radius 0.5: 37 crossing pairs). Such a patch is remeshed again
-  // from the same start mesh with the split rule kFoldRetryGuardDeg stricter,
-  // and that result kept when it has fewer crossings and no more inverted
-  // faces. Not for every patch: the stricter rule on all of them left 106
-  // patches of the 20 models below the quality asked instead of 101; the
-  // retry alone, 99 (block.stp 59 -> 57). Its price: edges along a fillet that
-  // the stricter rule leaves unsplit (block.stp's surface 326, H 0.16 -> 0.54;
-  // docs/method.md).
-  TriMesh before = mesh_;
-  RemeshStats first = remeshPatch(mesh_, *surface_, options);
-  const long crossings = countSelfIntersections(soupOf(mesh_));
-  if (crossings > 0) {
-    const auto inverted = [&] {
-      return summarizeQuality(mesh_, options.normalWeight(), options.targetLength, surface_.get(),
-                              options.inversionAngleDeg)
-          .inverted;
+  // from the same start mesh with the split rule kFoldRetryGuardDeg stricter:
+  // first only within the bounding boxes of the crossing triangles (growing by
+  // the crossings each retry leaves), then on the whole patch. Of the results
+  // with no more inverted faces than the first, the best RetryOutcome is kept.
+  // The stricter rule on every patch of the 20 models left 106 of them below
+  // the quality asked instead of 101, and on a whole patch it leaves edges
+  // along a fillet unsplit: block.stp's surface 326 ended 0.54 off the surface,
+  // 0.04 with the boxes (docs/method.md).
+  const TriMesh startMesh = mesh_;
+  RemeshStats result = remeshPatch(mesh_, *surface_, options);
+  const TriangleSoup soup = soupOf(mesh_);
+  const std::vector<std::array<int, 2>> pairs = crossingPairs(soup);
+  if (!pairs.empty()) {
+    const auto outcome = [&](long crossings) {
+      const QualitySummary q = summarizeQuality(mesh_, options.normalWeight(), options.targetLength,
+                                                surface_.get(), options.inversionAngleDeg);
+      return RetryOutcome{
+          crossings, q.inverted, q.edgesTooLong,
+          goodShare(faceMinAngles(mesh_, options.normalWeight()), options.minAngleDeg)};
     };
-    const long invertedFirst = inverted();
-    std::swap(before, mesh_);
-    RemeshOptions guarded = options;
-    guarded.splitGuardDeg = kFoldRetryGuardDeg;
-    bool better = false;
-    RemeshStats second;
-    try {
-      second = remeshPatch(mesh_, *surface_, guarded);
-      better = countSelfIntersections(soupOf(mesh_)) < crossings && inverted() <= invertedFirst;
-    } catch (...) {  // a failed Gmsh query (a std::string) or any other: the first result stands
+    const RetryOutcome first = outcome(static_cast<long>(pairs.size()));
+    RetryOutcome best = first;
+    TriMesh kept = mesh_;
+    // Returns the boxes of the triangles that still cross in its result.
+    const auto retry = [&](const std::vector<GuardBox>& boxes) {
+      RemeshOptions guarded = options;
+      guarded.splitGuardDeg = kFoldRetryGuardDeg;
+      guarded.splitGuardBoxes = boxes;
+      mesh_ = startMesh;
+      try {
+        const RemeshStats stats = remeshPatch(mesh_, *surface_, guarded);
+        const TriangleSoup retried = soupOf(mesh_);
+        const std::vector<std::array<int, 2>> left = crossingPairs(retried);
+        const RetryOutcome o = outcome(static_cast<long>(left.size()));
+        if (o.inverted <= first.inverted && o.betterThan(best)) {
+          best = o;
+          kept = mesh_;
+          result = stats;
+        }
+        return boxesAround(retried, left);
+      } catch (...) {  // a failed Gmsh query (a std::string) or any other: the result before stands
+        return std::vector<GuardBox>{};
+      }
+    };
+    std::vector<GuardBox> boxes = boxesAround(soup, pairs);
+    std::size_t crossingBefore = boxes.size();  // triangles that crossed in the last result
+    for (int round = 0; round < kFoldRetryLocalRounds; ++round) {
+      const std::vector<GuardBox> more = retry(boxes);
+      if (more.empty() || more.size() >= crossingBefore) break;  // none left, or no progress
+      crossingBefore = more.size();
+      boxes.insert(boxes.end(), more.begin(), more.end());
     }
-    if (better)
-      first = second;
-    else
-      std::swap(before, mesh_);
-    first.foldRetries = 1;
+    retry({});
+    mesh_ = std::move(kept);
+    result.foldRetries = 1;
   }
-  stats += first;
-  findChains(chainX);
-  return stats;
+  return result;
 }
 
 void PatchJob::findChains(const std::map<int, std::vector<Vec3>>& positions) {

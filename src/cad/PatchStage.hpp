@@ -43,7 +43,8 @@ class PatchJob {
 
   // Locks the corners and runs remeshPatch; when the patch's triangles then
   // cross each other, runs it again from the same start mesh with a stricter
-  // split rule (RemeshOptions::splitGuardDeg) and keeps the better result.
+  // split rule (RemeshOptions::splitGuardDeg), where they crossed and then
+  // everywhere, and keeps the best result.
   RemeshStats remesh(const RemeshOptions& options);
 
   // The sides of triangles below theta_min / 2 that are a curve's first edge at
@@ -77,6 +78,8 @@ class PatchJob {
   bool conformsTo(const CurveTargets& targets, const std::set<int>& curves) const;
 
  private:
+  // remeshPatch, and its retries when the result's triangles cross.
+  RemeshStats remeshUncrossed(const RemeshOptions& options);
   // remeshPatch renumbers the vertices (TriMesh::compact, sortForLocality):
   // the chains are found again by their positions, which locked vertices keep.
   void findChains(const std::map<int, std::vector<Vec3>>& positions);

@@ -209,10 +209,10 @@ bool pierces(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const V
 // the normal deviation counts, not crossings.
 }  // namespace
 
-long countSelfIntersections(const TriangleSoup& mesh) {
+std::vector<std::array<int, 2>> crossingPairs(const TriangleSoup& mesh) {
   const TriangleTree tree(mesh.points, mesh.triangles);
   std::vector<int> candidates;
-  long pairs = 0;
+  std::vector<std::array<int, 2>> pairs;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& T = mesh.triangles[t];
     const Vec3 &a = mesh.points[T[0]], &b = mesh.points[T[1]], &c = mesh.points[T[2]];
@@ -228,15 +228,20 @@ long countSelfIntersections(const TriangleSoup& mesh) {
       if (shared == 0) {
         if (pierces(a, b, d, e, f) || pierces(b, c, d, e, f) || pierces(c, a, d, e, f) ||
             pierces(d, e, a, b, c) || pierces(e, f, a, b, c) || pierces(f, d, a, b, c))
-          ++pairs;
+          pairs.push_back({static_cast<int>(t), u});
       } else if (shared == 1) {
         const Vec3 &t1 = mesh.points[T[(i0 + 1) % 3]], &t2 = mesh.points[T[(i0 + 2) % 3]];
         const Vec3 &u1 = mesh.points[U[(j0 + 1) % 3]], &u2 = mesh.points[U[(j0 + 2) % 3]];
-        if (pierces(t1, t2, d, e, f) || pierces(u1, u2, a, b, c)) ++pairs;
+        if (pierces(t1, t2, d, e, f) || pierces(u1, u2, a, b, c))
+          pairs.push_back({static_cast<int>(t), u});
       }
     }
   }
   return pairs;
+}
+
+long countSelfIntersections(const TriangleSoup& mesh) {
+  return static_cast<long>(crossingPairs(mesh).size());
 }
 
 TopologyFigures meshTopology(const TriangleSoup& mesh) {

@@ -122,7 +122,9 @@ struct JudgeFigures {
 // Topology alone (no reference needed).
 TopologyFigures meshTopology(const TriangleSoup& mesh);
 
-// Pairs of triangles that cross (meshTopology's selfIntersections) alone.
+// The pairs of triangles that cross (indices into mesh.triangles, first < second),
+// and their count alone (meshTopology's selfIntersections).
+std::vector<std::array<int, 2>> crossingPairs(const TriangleSoup& mesh);
 long countSelfIntersections(const TriangleSoup& mesh);
 
 // Throws std::invalid_argument when the reference has no surface or the mesh

@@ -53,6 +53,13 @@ PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const Remesh
       cosHalfMinAngle_(std::cos(0.5 * options.minAngleDeg * kDegree)),
       maxAngle_((180.0 - 2.0 * options.minAngleDeg) * kDegree) {}
 
+bool PatchRemesher::guardsSplitAt(const Vec3& x) const {
+  if (options_.splitGuardBoxes.empty()) return true;
+  for (const GuardBox& b : options_.splitGuardBoxes)
+    if ((x.array() >= b.lo.array()).all() && (x.array() <= b.hi.array()).all()) return true;
+  return false;
+}
+
 double PatchRemesher::normalCos(const Vec3& pa, const Vec2& uva, const Vec3& pb, const Vec2& uvb,
                                 const Vec3& pc, const Vec2& uvc) const {
   const Vec3 n = (pb - pa).cross(pc - pa);
@@ -174,7 +181,8 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   // face inverted already may be split into inverted faces, but not into worse
   // ones: splitting inverted faces at will spread them (m6_screw.step's thread,
   // surface 9: 850 inverted faces at the end, 3 with this rule). With
-  // options.splitGuardDeg the threshold is that much stricter.
+  // options.splitGuardDeg the threshold is that much stricter, within
+  // options.splitGuardBoxes when there are any.
   // The new faces' normal cosines, kept for the cache: face (p, v, c) seen from
   // v is (v, c, p), face (v, r, c) is (v, r, c); stored as (to, after-to, cos).
   struct NewFace {
@@ -182,6 +190,7 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
     double cos;
   } newFaces[4];
   int newCount = 0;
+  const double cosRefused = guardsSplitAt(q.x) ? cosSplitGuard_ : cosInversion_;
   const Index g = mesh_.opposite(h);
   for (const Index e : {h, g}) {
     if (e == TriMesh::kInvalid) continue;
@@ -193,8 +202,9 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
     const double cosPqc = normalCos(p.x, p.uv, q.x, q.uv, c.x, c.uv);
     const double cosQrc = normalCos(q.x, q.uv, r.x, r.uv, c.x, c.uv);
     const double after = std::min(cosPqc, cosQrc);
-    if (after < cosSplitGuard_ && after < std::min(before, cosSplitGuard_)) {
-      ++stats_.splitRefusedInverted;
+    if (after < cosRefused && after < std::min(before, cosRefused)) {
+      const bool paperRefuses = after < cosInversion_ && after < std::min(before, cosInversion_);
+      ++(paperRefuses ? stats_.splitRefusedInverted : stats_.splitRefusedGuard);
       return TriMesh::kInvalid;
     }
     newFaces[newCount++] = {ic, ip, cosPqc};

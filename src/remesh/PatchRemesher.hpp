@@ -36,6 +36,8 @@ class PatchRemesher {
   // the centroid are more than the threshold apart (degenerate faces count too);
   // cached until the face changes.
   bool isFaceInverted(Index f);
+  // Whether the split guard (options.splitGuardDeg) holds at x.
+  bool guardsSplitAt(const Vec3& x) const;
   // Cosine of the angle between the face normal and the surface normal at the
   // closest point of the centroid (kDegenerateCos for a degenerate face): below
   // cos(threshold) the face is inverted.

@@ -1,7 +1,15 @@
 // The parameters of the method (Sections 4.1-4.5), in one place.
 #pragma once
 
+#include <vector>
+
+#include "geometry/Vec.hpp"
+
 namespace remesh6d {
+
+struct GuardBox {
+  Vec3 lo, hi;  // 3D, axis-aligned
+};
 
 struct RemeshOptions {
   double targetLength = 0.0;        // L (L_min of the paper), a 6D length; must be > 0
@@ -15,8 +23,10 @@ struct RemeshOptions {
   // SAMPLING refuses a split whose new faces stand more than inversionAngleDeg
   // - splitGuardDeg off the surface normal (and worse than the face split). 0
   // is the paper's rule; the CAD patch stage retries a patch whose triangles
-  // cross each other with a guard (PatchJob::remesh).
+  // cross each other with a guard (PatchJob::remesh): first only in boxes
+  // around the crossings, then everywhere (an empty splitGuardBoxes).
   double splitGuardDeg = 0.0;
+  std::vector<GuardBox> splitGuardBoxes;
   double relaxation = 0.5;  // smoothing step towards the barycentre
   // hmin (3D, as MMG's -hmin): edges shorter than 2 hmin are never split, so the
   // mesh stops refining at singular points (a cone's apex, a pole), where the

@@ -61,6 +61,8 @@ QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double
     const auto inRange = std::count_if(lengths.begin(), lengths.end(),
                                        [](double l) { return l >= 0.5 && l <= 1.5; });
     q.lengthFractionInRange = static_cast<double>(inRange) / static_cast<double>(lengths.size());
+    q.edgesTooLong =
+        std::count_if(lengths.begin(), lengths.end(), [](double l) { return l > 1.5; });
   }
 
   if (surface) {
@@ -80,13 +82,16 @@ QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double
   return q;
 }
 
-bool qualityReached(const QualitySummary& q, const std::vector<double>& minAngles,
-                    double minAngleDeg) {
-  if (q.inverted > 0) return false;
+double goodShare(const std::vector<double>& minAngles, double minAngleDeg) {
+  if (minAngles.empty()) return 1.0;
   const auto good = std::count_if(minAngles.begin(), minAngles.end(),
                                   [&](double a) { return a >= 0.5 * minAngleDeg; });
-  return minAngles.empty() ||
-         static_cast<double>(good) >= 0.99 * static_cast<double>(minAngles.size());
+  return static_cast<double>(good) / static_cast<double>(minAngles.size());
+}
+
+bool qualityReached(const QualitySummary& q, const std::vector<double>& minAngles,
+                    double minAngleDeg) {
+  return q.inverted <= 0 && goodShare(minAngles, minAngleDeg) >= 0.99;
 }
 
 Stretch triangleStretch(const Vec3& a, const Vec3& b, const Vec3& c) {

@@ -19,7 +19,8 @@ struct QualitySummary {
   double lengthMin = 0.0, lengthP05 = 0.0, lengthMedian = 0.0, lengthP95 = 0.0, lengthMax = 0.0;
   double lengthFractionInRange = 0.0;
   long edges = 0;
-  long inverted = -1;  // -1 when no surface was given
+  long edgesTooLong = 0;  // 6D length > 1.5 L: what SAMPLING splits, if it can
+  long inverted = -1;     // -1 when no surface was given
 };
 
 // Smallest 6D angle (degrees) of every alive face, in face-slot order.
@@ -28,6 +29,10 @@ std::vector<double> faceMinAngles(const TriMesh& mesh, double normalWeight);
 // `surface` may be null (then inverted faces are not counted).
 QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double targetLength,
                                 const Surface* surface, double inversionAngleDeg = 90.0);
+
+// The share of triangles with a smallest 6D angle >= theta_min / 2 (1 for no
+// triangle). `minAngles` as returned by faceMinAngles.
+double goodShare(const std::vector<double>& minAngles, double minAngleDeg);
 
 // The quality asked of a patch (the CLI's exit status 1 when a patch misses it):
 // no inverted face, and at least 99% of the triangles with a smallest 6D angle

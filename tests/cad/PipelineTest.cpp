@@ -384,6 +384,65 @@ TEST_CASE("pipeline: a patch whose triangles cross is remeshed again with the st
   CHECK(crossings == 0);
 }
 
+// The largest distance from the written triangles of one surface (their
+// centroids and edge midpoints) to that CAD surface of `model`.
+double farthestFromSurface(const std::string& msh, const std::string& model, int surface) {
+  gmsh::open(msh);
+  std::vector<std::size_t> ids, elements, nodes;
+  std::vector<double> xyz, param;
+  gmsh::model::mesh::getNodes(ids, xyz, param, -1, -1, true, false);
+  std::map<std::size_t, Vec3> at;
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    at[ids[i]] = Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+  gmsh::model::mesh::getElementsByType(2, elements, nodes, surface);
+  std::vector<Vec3> samples;
+  for (std::size_t k = 0; k + 2 < nodes.size(); k += 3) {
+    const Vec3 &a = at.at(nodes[k]), &b = at.at(nodes[k + 1]), &c = at.at(nodes[k + 2]);
+    for (const Vec3& x :
+         {Vec3((a + b + c) / 3.0), Vec3((a + b) / 2.0), Vec3((b + c) / 2.0), Vec3((c + a) / 2.0)})
+      samples.push_back(x);
+  }
+  gmsh::clear();
+  gmsh::open(model);
+  double farthest = 0.0;
+  for (const Vec3& x : samples) {
+    std::vector<double> closest, uv;
+    gmsh::model::getClosestPoint(2, surface, {x[0], x[1], x[2]}, closest, uv);
+    farthest = std::max(farthest, (x - Vec3(closest[0], closest[1], closest[2])).norm());
+  }
+  return samples.empty() ? -1.0 : farthest;
+}
+
+TEST_CASE("pipeline: the fold retry guards its splits only where the triangles crossed") {
+  // block.stp's surface 326 (a torus fillet of radius 0.5) crosses itself at
+  // the default options near one end. Guarding every split of the patch left
+  // edges up to 6.6 long along the fillet, 0.54 off the surface at their
+  // middle; guarding them only within the crossing triangles' boxes, 0.04
+  // (measured, remesh6d stats).
+  const fs::path dir = test::scratchDir("fold_retry_local");
+  const std::string input = std::string(REMESH6D_CAD_INPUTS) + "/block.stp";
+  const std::string out = (dir / "block.msh").string();
+  {
+    GmshSession session(0);
+    CadRemeshOptions o;
+    o.targetTriangles = 20000;
+    o.threads = 2;
+    const CadRemeshSummary s = remeshCadFile(input, out, o);
+    const auto surface326 = std::find_if(s.patches.begin(), s.patches.end(),
+                                         [](const CadPatchSummary& p) { return p.tag == 326; });
+    REQUIRE(surface326 != s.patches.end());
+    CHECK(surface326->stats.foldRetries == 1);
+  }
+  GmshSession session(0);
+  const auto [crossings, read] = crossingsWithinSurfaces(out);
+  CHECK(read > 100000);
+  CHECK(crossings == 0);
+  const double farthest = farthestFromSurface(out, input, 326);
+  MESSAGE("surface 326: farthest sample " << farthest << " off the surface");
+  CHECK(farthest >= 0.0);
+  CHECK(farthest < 0.1);
+}
+
 TEST_CASE("pipeline: a patch below the quality asked says where its bad triangles are") {
   // t20_data's faces 2 and 10-14 meet an arc at a 3-degree corner and run
   // nearly tangent to it: at the default options each has 2 triangles in such

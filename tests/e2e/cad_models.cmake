@@ -27,11 +27,10 @@ set(degraded block.stp capot.brep crankarm.brep fridge_opened.brep hammer.iges m
   mambo_s34.step t20_data.step)
 # --volume fails at this size (measured). On fridge_opened the hinge plates
 # touch the body face to face without being glued, and Gmsh's own volume mesh
-# fails there too (overlapping facets). On block.stp our surface mesh does not
-# cross itself, but Gmsh's boundary recovery fails ("Could not recover boundary
-# mesh: error 2") on its needles along small fillets' curves; at the default
-# size it meshes the block (docs/cad_models.md).
-set(volumeFails fridge_opened.brep block.stp)
+# fails there too (overlapping facets). block.stp meshes since the fold retry
+# guards only where triangles crossed (278,274 tetrahedra; Gmsh's boundary
+# recovery failed on the coarser fillets of the whole-patch guard).
+set(volumeFails fridge_opened.brep)
 set(failures 0)
 
 foreach(model ${models})
