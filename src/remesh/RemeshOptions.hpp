@@ -23,7 +23,7 @@ struct RemeshOptions {
   // SAMPLING refuses a split whose new faces stand more than inversionAngleDeg
   // - splitGuardDeg off the surface normal (and worse than the face split). 0
   // is the paper's rule; the CAD patch stage retries a patch whose triangles
-  // cross each other with a guard (PatchJob::remesh): first only in boxes
+  // cross each other with a guard (PatchJob::remeshUncrossed): first only in boxes
   // around the crossings, then everywhere (an empty splitGuardBoxes).
   double splitGuardDeg = 0.0;
   std::vector<GuardBox> splitGuardBoxes;
