@@ -77,13 +77,18 @@ constexpr double kNeedleSideRatio = 2.0;
 // crossing pairs inside patches and fridge_opened 17, 10 left none, 15 left
 // fridge_opened 7 (measured).
 constexpr double kFoldRetryGuardDeg = 10.0;
-// Retries guarded only where triangles crossed, each adding the boxes of the
-// crossings left by the one before, until none are left, before the retry
-// guarded everywhere.
+// At most this many retries guarded only where triangles crossed, each adding
+// the boxes of the crossing triangles the one before left; they stop when none
+// are left or no fewer triangles cross than before.
 constexpr int kFoldRetryLocalRounds = 3;
+// The boxes are the crossing triangles' own bounding boxes, grown only by this
+// fraction of their longest edge so that a triangle lying in a coordinate plane
+// still has a box that its split midpoints fall in. Grown by the whole longest
+// edge the boxes guarded block.stp's long fillet edges again (0.56 off the
+// surface), by a quarter of it 0.027 against 0.037 (docs/method.md).
+constexpr double kGuardBoxMargin = 1e-6;
 
-// The bounding boxes of the crossing triangles: where the first retry guards
-// its splits.
+// The bounding boxes of the crossing triangles: where a retry guards its splits.
 std::vector<GuardBox> boxesAround(const TriangleSoup& soup,
                                   const std::vector<std::array<int, 2>>& pairs) {
   std::set<int> triangles;
@@ -92,7 +97,10 @@ std::vector<GuardBox> boxesAround(const TriangleSoup& soup,
   for (const int t : triangles) {
     const Vec3 &a = soup.points[soup.triangles[t][0]], &b = soup.points[soup.triangles[t][1]],
                &c = soup.points[soup.triangles[t][2]];
-    boxes.push_back({a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)});
+    const double margin =
+        kGuardBoxMargin * std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    boxes.push_back(
+        {a.cwiseMin(b).cwiseMin(c).array() - margin, a.cwiseMax(b).cwiseMax(c).array() + margin});
   }
   return boxes;
 }
@@ -257,8 +265,9 @@ RemeshStats PatchJob::remeshUncrossed(const RemeshOptions& options) {
     };
     const RetryOutcome first = outcome(static_cast<long>(pairs.size()));
     RetryOutcome best = first;
-    TriMesh kept = mesh_;
-    // Returns the boxes of the triangles that still cross in its result.
+    TriMesh kept = std::move(mesh_);  // each retry starts from startMesh
+    // Returns the boxes of the triangles that still cross in its result; none
+    // as well when it threw.
     const auto retry = [&](const std::vector<GuardBox>& boxes) {
       RemeshOptions guarded = options;
       guarded.splitGuardDeg = kFoldRetryGuardDeg;
@@ -270,8 +279,8 @@ RemeshStats PatchJob::remeshUncrossed(const RemeshOptions& options) {
         const std::vector<std::array<int, 2>> left = crossingPairs(retried);
         const RetryOutcome o = outcome(static_cast<long>(left.size()));
         if (o.inverted <= first.inverted && o.betterThan(best)) {
+          std::swap(kept, mesh_);  // no copy, and nothing that throws between the three
           best = o;
-          kept = mesh_;
           result = stats;
         }
         return boxesAround(retried, left);
@@ -283,10 +292,13 @@ RemeshStats PatchJob::remeshUncrossed(const RemeshOptions& options) {
     std::size_t crossingBefore = boxes.size();  // triangles that crossed in the last result
     for (int round = 0; round < kFoldRetryLocalRounds; ++round) {
       const std::vector<GuardBox> more = retry(boxes);
-      if (more.empty() || more.size() >= crossingBefore) break;  // none left, or no progress
+      if (more.empty() || more.size() >= crossingBefore)
+        break;  // none left (or threw), no progress
       crossingBefore = more.size();
       boxes.insert(boxes.end(), more.begin(), more.end());
     }
+    // Always, even after a box retry without crossings: on block.stp's surface
+    // 83 the box retry left 98.3% of the triangles good, the whole-patch one 99%.
     retry({});
     mesh_ = std::move(kept);
     result.foldRetries = 1;

@@ -93,7 +93,7 @@ void writeJsonReport(const std::string& file, const std::string& path, const Run
       << ", \"fold_retries\": " << s.stats.foldRetries << "},\n";
     const RemeshStats& r = s.stats;
     f << "  \"refused\": {\"split_inverted\": " << r.splitRefusedInverted
-      << ", \"split_guard\": " << r.splitRefusedGuard
+      << ", \"split_fold_guard\": " << r.splitRefusedFoldGuard
       << ", \"split_trimmed\": " << r.splitRefusedTrimmed
       << ", \"collapse_topology\": " << r.collapseRefusedTopology
       << ", \"collapse_length\": " << r.collapseRefusedLength

@@ -190,7 +190,9 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
     double cos;
   } newFaces[4];
   int newCount = 0;
-  const double cosRefused = guardsSplitAt(q.x) ? cosSplitGuard_ : cosInversion_;
+  const double cosRefused =
+      cosSplitGuard_ > cosInversion_ && guardsSplitAt(q.x) ? cosSplitGuard_ : cosInversion_;
+  bool guardRefuses = false;  // the paper's rule takes the split, the guard does not
   const Index g = mesh_.opposite(h);
   for (const Index e : {h, g}) {
     if (e == TriMesh::kInvalid) continue;
@@ -202,13 +204,18 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
     const double cosPqc = normalCos(p.x, p.uv, q.x, q.uv, c.x, c.uv);
     const double cosQrc = normalCos(q.x, q.uv, r.x, r.uv, c.x, c.uv);
     const double after = std::min(cosPqc, cosQrc);
-    if (after < cosRefused && after < std::min(before, cosRefused)) {
-      const bool paperRefuses = after < cosInversion_ && after < std::min(before, cosInversion_);
-      ++(paperRefuses ? stats_.splitRefusedInverted : stats_.splitRefusedGuard);
+    if (after < cosInversion_ && after < std::min(before, cosInversion_)) {
+      ++stats_.splitRefusedInverted;
       return TriMesh::kInvalid;
     }
+    // The other face may still be one the paper's rule refuses: counted as such.
+    guardRefuses = guardRefuses || (after < cosRefused && after < std::min(before, cosRefused));
     newFaces[newCount++] = {ic, ip, cosPqc};
     newFaces[newCount++] = {ir, ic, cosQrc};
+  }
+  if (guardRefuses) {
+    ++stats_.splitRefusedFoldGuard;
+    return TriMesh::kInvalid;
   }
   const Index v = mesh_.split(h, TriMesh::makeVertex(q.x, q.n, q.uv));
   if (v == TriMesh::kInvalid) return v;

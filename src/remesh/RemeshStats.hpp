@@ -15,7 +15,7 @@ struct RemeshStats {
   std::int64_t foldRetries = 0;     // CAD patches remeshed again for crossing triangles
   // Why operations were refused (diagnostics; each a plain counter).
   std::int64_t splitRefusedInverted = 0;     // a new face of the split would be inverted
-  std::int64_t splitRefusedGuard = 0;        // only the fold retry's stricter rule refuses it
+  std::int64_t splitRefusedFoldGuard = 0;    // only the fold retry's stricter rule refuses it
   std::int64_t splitRefusedTrimmed = 0;      // the midpoint is off the face or on a vertex
   std::int64_t collapseRefusedTopology = 0;  // locked vertex or link condition
   std::int64_t collapseRefusedLength = 0;    // a new edge would be longer than allowed
@@ -35,7 +35,7 @@ struct RemeshStats {
     splitGuardHits += o.splitGuardHits;
     foldRetries += o.foldRetries;
     splitRefusedInverted += o.splitRefusedInverted;
-    splitRefusedGuard += o.splitRefusedGuard;
+    splitRefusedFoldGuard += o.splitRefusedFoldGuard;
     splitRefusedTrimmed += o.splitRefusedTrimmed;
     collapseRefusedTopology += o.collapseRefusedTopology;
     collapseRefusedLength += o.collapseRefusedLength;

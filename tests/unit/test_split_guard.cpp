@@ -36,18 +36,25 @@ TEST_CASE("split guard: strict everywhere refuses splits; boxes limit it to wher
   // 60 degrees stricter than the 90-degree test: no new face more than 30
   // degrees off the normal, which the fronts of f3 need while they refine.
   const AnalyticRunResult everywhere = runF3(60.0, {});
-  CHECK(paper.stats.splitRefusedGuard == 0);
-  CHECK(everywhere.stats.splitRefusedGuard > 0);
+  CHECK(paper.stats.splitRefusedFoldGuard == 0);
+  CHECK(everywhere.stats.splitRefusedFoldGuard > 0);
   CHECK_FALSE(samePositions(everywhere.mesh, paper.mesh));
 
   const GuardBox far{Vec3(100, 100, 100), Vec3(101, 101, 101)};
   const AnalyticRunResult outside = runF3(60.0, {far});
-  CHECK(outside.stats.splitRefusedGuard == 0);
+  CHECK(outside.stats.splitRefusedFoldGuard == 0);
   CHECK(outside.stats.splitRefusedInverted == paper.stats.splitRefusedInverted);
   CHECK(samePositions(outside.mesh, paper.mesh));
 
+  // Over half of f3's square: refusals there, a mesh unlike both.
+  const GuardBox half{Vec3(-10, -10, -10), Vec3(0, 10, 10)};
+  const AnalyticRunResult halfway = runF3(60.0, {half});
+  CHECK(halfway.stats.splitRefusedFoldGuard > 0);
+  CHECK_FALSE(samePositions(halfway.mesh, paper.mesh));
+  CHECK_FALSE(samePositions(halfway.mesh, everywhere.mesh));
+
   const GuardBox all{Vec3(-10, -10, -10), Vec3(10, 10, 10)};
   const AnalyticRunResult inside = runF3(60.0, {far, all});
-  CHECK(inside.stats.splitRefusedGuard == everywhere.stats.splitRefusedGuard);
+  CHECK(inside.stats.splitRefusedFoldGuard == everywhere.stats.splitRefusedFoldGuard);
   CHECK(samePositions(inside.mesh, everywhere.mesh));
 }
