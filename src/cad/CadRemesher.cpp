@@ -359,11 +359,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     });
     ps.qualityReached = qualityReached(ps.quality, sp.faceValues, used.minAngleDeg);
     if (!ps.qualityReached) ps.bad = jobs[i]->badTriangles(used);  // only reported for these
-    if (!sp.faceValues.empty())
-      ps.goodFraction = static_cast<double>(
-                            std::count_if(sp.faceValues.begin(), sp.faceValues.end(),
-                                          [&](double a) { return a >= 0.5 * used.minAngleDeg; })) /
-                        static_cast<double>(sp.faceValues.size());
+    ps.goodFraction = goodShare(sp.faceValues, used.minAngleDeg);
   });
   double angleSum = 0.0;
   summary.minAngleDeg = 180.0;
