@@ -357,9 +357,10 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
       return summarizeQuality(mesh, used.normalWeight(), used.targetLength, &jobs[i]->surface(),
                               used.inversionAngleDeg);
     });
-    ps.qualityReached = qualityReached(ps.quality, sp.faceValues, used.minAngleDeg);
-    if (!ps.qualityReached) ps.bad = jobs[i]->badTriangles(used);  // only reported for these
-    ps.goodFraction = goodShare(sp.faceValues, used.minAngleDeg);
+    ps.bad = jobs[i]->badTriangles(used);
+    ps.qualityReached =
+        qualityReached(ps.quality, sp.faceValues, used.minAngleDeg, ps.bad.atSharpCorners);
+    ps.goodFraction = goodShare(sp.faceValues, used.minAngleDeg, ps.bad.atSharpCorners);
   });
   double angleSum = 0.0;
   summary.minAngleDeg = 180.0;

@@ -42,7 +42,7 @@ struct CadPatchSummary {
   int tag = 0;
   QualitySummary quality;  // triangles, smallest / mean 6D angle, inverted faces, lengths
   bool qualityReached = true;
-  double goodFraction = 1.0;  // triangles with smallest 6D angle >= theta_min / 2
+  double goodFraction = 1.0;  // triangles not forced with smallest 6D angle >= theta_min / 2
   BadTriangles bad;           // the others, by where they are
   RemeshStats stats;
   long curveNodesKept = 0;  // old chain nodes conformChain could not remove

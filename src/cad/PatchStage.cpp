@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "cad/GmshCurve.hpp"
 #include "judge/MeshJudge.hpp"
 #include "metric/Metric6D.hpp"
 #include "report/MeshQuality.hpp"
@@ -367,7 +368,8 @@ BadTriangles PatchJob::badTriangles(const RemeshOptions& options) const {
     const int shortest = l[0] <= l[1] && l[0] <= l[2] ? 0 : (l[1] <= l[2] ? 1 : 2);
     const int corner = (shortest + 2) % 3;
     const TriMesh::Index out = 3 * f + corner, in = TriMesh::prev(out);
-    if (isCadPoint(t[corner]) && mesh_.isLockedEdge(out) && mesh_.isLockedEdge(in))
+    if (isCadPoint(t[corner]) && mesh_.isLockedEdge(out) && mesh_.isLockedEdge(in) &&
+        cornerCosine(t[corner], t[(corner + 1) % 3], t[(corner + 2) % 3], metric) > badCos)
       ++bad.atSharpCorners;
     else if (mesh_.isLocked(t[0]) && mesh_.isLocked(t[1]) && mesh_.isLocked(t[2]))
       ++bad.onCurves;
@@ -375,6 +377,48 @@ BadTriangles PatchJob::badTriangles(const RemeshOptions& options) const {
       ++bad.inside;
   }
   return bad;
+}
+
+double PatchJob::cornerCosine(TriMesh::Index point, TriMesh::Index a, TriMesh::Index b,
+                              const Metric6D& metric) const {
+  // A point of the curve along the chain edge point-v, at a thousandth of the
+  // edge's parameter span from the point: chords that short turn with the
+  // tangents (a chord of a whole edge can close a corner of 16 degrees to 14).
+  const auto nearPoint = [&](TriMesh::Index v, Vec3& x, Vec3& n) {
+    for (const auto& [tag, chain] : chains_) {
+      const std::vector<double>& ts = chainT_.at(tag);
+      const std::size_t last = chain.size() - 1;
+      double tp = 0.0, tv = 0.0;
+      if (chain.size() > 1 && chain[0] == point && chain[1] == v) {
+        tp = ts[0];
+        tv = ts[1];
+      } else if (chain.size() > 1 && chain[last] == point && chain[last - 1] == v) {
+        tp = ts[last];
+        tv = ts[last - 1];
+      } else {
+        continue;
+      }
+      const auto curve = std::find_if(model_->curves.begin(), model_->curves.end(),
+                                      [&](const CadCurve& c) { return c.tag == tag; });
+      if (curve == model_->curves.end()) return false;
+      x = GmshCurve(*curve).evaluate(tp + 1e-3 * (tv - tp)).x;
+      const Vec2 hint = surface_->blendParameters(mesh_.vertex(point).uv, mesh_.vertex(v).uv, 1e-3);
+      n = surface_->closestPoint(x, &hint).n;
+      return true;
+    }
+    return false;
+  };
+  Vec3 xa, na, xb, nb;
+  const Vec3 &xp = mesh_.position(point), &np = mesh_.normal(point);
+  if (!nearPoint(a, xa, na) || !nearPoint(b, xb, nb)) {
+    xa = mesh_.position(a);
+    na = mesh_.normal(a);
+    xb = mesh_.position(b);
+    nb = mesh_.normal(b);
+  }
+  const double pa = metric.squaredLength(xp, np, xa, na), pb = metric.squaredLength(xp, np, xb, nb);
+  const double ab = metric.squaredLength(xa, na, xb, nb);
+  return pa > 0 && pb > 0 ? (pa + pb - ab) / (2.0 * std::sqrt(pa * pb)) : 1.0;
 }
 
 std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& options) const {

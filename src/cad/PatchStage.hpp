@@ -13,6 +13,7 @@
 #include "cad/CadModelData.hpp"
 #include "cad/GmshSurface.hpp"
 #include "mesh/TriMesh.hpp"
+#include "metric/Metric6D.hpp"
 #include "remesh/Remesher.hpp"
 
 namespace remesh6d {
@@ -57,6 +58,12 @@ class PatchJob {
 
   // Its triangles below theta_min / 2, by where they are.
   BadTriangles badTriangles(const RemeshOptions& options) const;
+
+  // Cosine of the 6D angle at the CAD point `point` between the curves of the
+  // chain edges point-a and point-b, from their tangents there (short chords):
+  // the corner's own angle, whatever the curve stage's spacing.
+  double cornerCosine(TriMesh::Index point, TriMesh::Index a, TriMesh::Index b,
+                      const Metric6D& metric) const;
 
   // The mesh and chains, to go back to when a repair round folds the patch.
   struct Saved {

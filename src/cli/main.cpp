@@ -145,12 +145,14 @@ int runCad(const CommandLine& cl) {
                     {"volume", r.volumeSeconds},   {"write", r.writeSeconds}};
   for (const CadPatchSummary& p : r.patches) {
     if (p.qualityReached) continue;
-    char why[224];
+    char why[256];
     std::snprintf(why, sizeof why,
-                  " (%.1f%% of %ld triangles >= %g deg, %ld inverted; below: %ld at CAD corners"
-                  " narrower than that, %ld with every corner on a curve, %ld inside)",
-                  100.0 * p.goodFraction, p.quality.triangles, 0.5 * r.used.minAngleDeg,
-                  p.quality.inverted, p.bad.atSharpCorners, p.bad.onCurves, p.bad.inside);
+                  " (%.2f%% of %ld triangles >= %g deg, not counting %ld in CAD corners"
+                  " narrower than that; %ld inverted; below: %ld with every corner on a curve,"
+                  " %ld inside)",
+                  100.0 * p.goodFraction, p.quality.triangles - p.bad.atSharpCorners,
+                  0.5 * r.used.minAngleDeg, p.bad.atSharpCorners, p.quality.inverted,
+                  p.bad.onCurves, p.bad.inside);
     s.degraded.push_back("surface " + std::to_string(p.tag) + ": below the quality asked" + why);
   }
   // The count is foreseen, not imposed: the curve network, thin faces and the

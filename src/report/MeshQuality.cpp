@@ -82,16 +82,17 @@ QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double
   return q;
 }
 
-double goodShare(const std::vector<double>& minAngles, double minAngleDeg) {
-  if (minAngles.empty()) return 1.0;
+double goodShare(const std::vector<double>& minAngles, double minAngleDeg, long forced) {
+  const long counted = static_cast<long>(minAngles.size()) - forced;
+  if (counted <= 0) return 1.0;
   const auto good = std::count_if(minAngles.begin(), minAngles.end(),
                                   [&](double a) { return a >= 0.5 * minAngleDeg; });
-  return static_cast<double>(good) / static_cast<double>(minAngles.size());
+  return static_cast<double>(good) / static_cast<double>(counted);
 }
 
 bool qualityReached(const QualitySummary& q, const std::vector<double>& minAngles,
-                    double minAngleDeg) {
-  return q.inverted <= 0 && goodShare(minAngles, minAngleDeg) >= 0.99;
+                    double minAngleDeg, long forced) {
+  return q.inverted <= 0 && goodShare(minAngles, minAngleDeg, forced) >= 0.99;
 }
 
 Stretch triangleStretch(const Vec3& a, const Vec3& b, const Vec3& c) {

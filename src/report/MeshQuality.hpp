@@ -30,15 +30,17 @@ std::vector<double> faceMinAngles(const TriMesh& mesh, double normalWeight);
 QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double targetLength,
                                 const Surface* surface, double inversionAngleDeg = 90.0);
 
-// The share of triangles with a smallest 6D angle >= theta_min / 2 (1 for no
-// triangle). `minAngles` as returned by faceMinAngles.
-double goodShare(const std::vector<double>& minAngles, double minAngleDeg);
+// The share of triangles with a smallest 6D angle >= theta_min / 2 among those
+// not `forced` (1 for none). A forced triangle is below whatever the mesh: the
+// one triangle in a CAD corner narrower than theta_min / 2 (BadTriangles).
+// `minAngles` as returned by faceMinAngles.
+double goodShare(const std::vector<double>& minAngles, double minAngleDeg, long forced = 0);
 
 // The quality asked of a patch (the CLI's exit status 1 when a patch misses it):
-// no inverted face, and at least 99% of the triangles with a smallest 6D angle
-// >= theta_min / 2. `minAngles` as returned by faceMinAngles.
+// no inverted face, and at least 99% of the triangles not forced with a
+// smallest 6D angle >= theta_min / 2. `minAngles` as returned by faceMinAngles.
 bool qualityReached(const QualitySummary& quality, const std::vector<double>& minAngles,
-                    double minAngleDeg);
+                    double minAngleDeg, long forced = 0);
 
 // In-plane second-moment tensor of a triangle's vertices: stretch is
 // sqrt(lambda_max / lambda_min) (1 for an equilateral triangle, k when stretched k

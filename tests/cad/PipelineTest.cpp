@@ -470,6 +470,24 @@ TEST_CASE("pipeline: a patch below the quality asked says where its bad triangle
   REQUIRE(surface17 != capot.patches.end());
   CHECK(!surface17->qualityReached);
   CHECK(surface17->bad.inside > surface17->bad.atSharpCorners + surface17->bad.onCurves);
+
+  // The triangle a CAD corner forces does not hold its patch below the quality:
+  // hammer.iges's faces 11 and 17 have 5 triangles each, one of them alone in a
+  // CAD corner whose curves leave the point at less than 15 degrees (6D, from
+  // their tangents), which every mesh of the model has. They were reported
+  // below the quality asked (80% of 5 triangles) until session 12.
+  const CadRemeshSummary hammer = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/hammer.iges",
+                                                (dir / "hammer.msh").string(), o);
+  for (const int tag : {11, 17}) {
+    CAPTURE(tag);
+    const auto p = std::find_if(hammer.patches.begin(), hammer.patches.end(),
+                                [&](const CadPatchSummary& q) { return q.tag == tag; });
+    REQUIRE(p != hammer.patches.end());
+    CHECK(p->quality.minAngleDeg < 15.0);
+    CHECK(p->bad.atSharpCorners == 1);
+    CHECK(p->bad.onCurves + p->bad.inside == 0);
+    CHECK(p->qualityReached);
+  }
 }
 
 // Issue 3, item 8 on the fast models of cad_inputs (the big ones are in
