@@ -346,7 +346,6 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
                               index[static_cast<std::size_t>(c[1])],
                               index[static_cast<std::size_t>(c[2])]});
     }
-    sp.faceValues = faceMinAngles(mesh, used.normalWeight());
     CadPatchSummary& ps = summary.patches[i];
     ps.tag = sp.tag;
     ps.stats = stats[i];
@@ -355,7 +354,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     ps.curveNodesKept = kept[i];
     ps.quality = gmshCall("surface " + std::to_string(sp.tag), [&] {
       return summarizeQuality(mesh, used.normalWeight(), used.targetLength, &jobs[i]->surface(),
-                              used.inversionAngleDeg);
+                              used.inversionAngleDeg, &sp.faceValues);  // the written view
     });
     ps.bad = jobs[i]->badTriangles(used);
     ps.qualityReached =

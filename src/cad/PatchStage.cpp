@@ -258,11 +258,11 @@ RemeshStats PatchJob::remeshUncrossed(const RemeshOptions& options) {
   const std::vector<std::array<int, 2>> pairs = crossingPairs(soup);
   if (!pairs.empty()) {
     const auto outcome = [&](long crossings) {
+      std::vector<double> angles;
       const QualitySummary q = summarizeQuality(mesh_, options.normalWeight(), options.targetLength,
-                                                surface_.get(), options.inversionAngleDeg);
-      return RetryOutcome{
-          crossings, q.inverted, q.edgesTooLong,
-          goodShare(faceMinAngles(mesh_, options.normalWeight()), options.minAngleDeg)};
+                                                surface_.get(), options.inversionAngleDeg, &angles);
+      return RetryOutcome{crossings, q.inverted, q.edgesTooLong,
+                          goodShare(angles, options.minAngleDeg)};
     };
     const RetryOutcome first = outcome(static_cast<long>(pairs.size()));
     RetryOutcome best = first;

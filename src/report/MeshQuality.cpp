@@ -23,11 +23,14 @@ std::vector<double> faceMinAngles(const TriMesh& mesh, double normalWeight) {
 }
 
 QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double targetLength,
-                                const Surface* surface, double inversionAngleDeg) {
+                                const Surface* surface, double inversionAngleDeg,
+                                std::vector<double>* minAngles) {
   QualitySummary q;
   q.triangles = mesh.numFaces();
   q.vertices = mesh.numVertices();
-  const std::vector<double> angles = faceMinAngles(mesh, normalWeight);
+  std::vector<double> own;
+  std::vector<double>& angles = minAngles ? *minAngles : own;
+  angles = faceMinAngles(mesh, normalWeight);
   if (!angles.empty()) {
     q.minAngleDeg = *std::min_element(angles.begin(), angles.end());
     double sum = 0.0;

@@ -26,9 +26,11 @@ struct QualitySummary {
 // Smallest 6D angle (degrees) of every alive face, in face-slot order.
 std::vector<double> faceMinAngles(const TriMesh& mesh, double normalWeight);
 
-// `surface` may be null (then inverted faces are not counted).
+// `surface` may be null (then inverted faces are not counted). `minAngles`, when
+// given, receives faceMinAngles (computed here anyway).
 QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double targetLength,
-                                const Surface* surface, double inversionAngleDeg = 90.0);
+                                const Surface* surface, double inversionAngleDeg = 90.0,
+                                std::vector<double>* minAngles = nullptr);
 
 // The share of triangles with a smallest 6D angle >= theta_min / 2 among those
 // not `forced` (1 for none). A forced triangle is below whatever the mesh: the

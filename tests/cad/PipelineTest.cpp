@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "CadTestUtil.hpp"
+#include "cad/CadLoader.hpp"
 #include "cad/CadRemesher.hpp"
 #include "cad/GmshSession.hpp"
 #include "cad/MeshReader.hpp"
@@ -385,7 +386,8 @@ TEST_CASE("pipeline: a patch whose triangles cross is remeshed again with the st
 }
 
 // The largest distance from the written triangles of one surface (their
-// centroids and edge midpoints) to that CAD surface of `model`.
+// centroids and edge midpoints) to that CAD surface of `model`, loaded as the
+// remesher loads it (loadCadFile: its healing and sewing defaults).
 double farthestFromSurface(const std::string& msh, const std::string& model, int surface) {
   gmsh::open(msh);
   std::vector<std::size_t> ids, elements, nodes;
@@ -402,8 +404,7 @@ double farthestFromSurface(const std::string& msh, const std::string& model, int
          {Vec3((a + b + c) / 3.0), Vec3((a + b) / 2.0), Vec3((b + c) / 2.0), Vec3((c + a) / 2.0)})
       samples.push_back(x);
   }
-  gmsh::clear();
-  gmsh::open(model);
+  loadCadFile(model);
   double farthest = 0.0;
   for (const Vec3& x : samples) {
     std::vector<double> closest, uv;
@@ -422,6 +423,7 @@ TEST_CASE("pipeline: the fold retry guards its splits only where the triangles c
   const fs::path dir = test::scratchDir("fold_retry_local");
   const std::string input = std::string(REMESH6D_CAD_INPUTS) + "/block.stp";
   const std::string out = (dir / "block.msh").string();
+  const std::string one = (dir / "block_1thread.msh").string();
   {
     GmshSession session(0);
     CadRemeshOptions o;
@@ -432,7 +434,11 @@ TEST_CASE("pipeline: the fold retry guards its splits only where the triangles c
                                          [](const CadPatchSummary& p) { return p.tag == 326; });
     REQUIRE(surface326 != s.patches.end());
     CHECK(surface326->stats.foldRetries == 1);
+    // The retries' choice does not depend on the thread count.
+    o.threads = 1;
+    remeshCadFile(input, one, o);
   }
+  CHECK(slurp(out) == slurp(one));
   GmshSession session(0);
   const auto [crossings, read] = crossingsWithinSurfaces(out);
   CHECK(read > 100000);
