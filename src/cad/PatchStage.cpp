@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "cad/FoldRetryRounds.hpp"
 #include "cad/GmshCurve.hpp"
 #include "judge/MeshJudge.hpp"
 #include "metric/Metric6D.hpp"
@@ -289,18 +290,7 @@ RemeshStats PatchJob::remeshUncrossed(const RemeshOptions& options) {
         return std::vector<GuardBox>{};
       }
     };
-    std::vector<GuardBox> boxes = boxesAround(soup, pairs);
-    std::size_t crossingBefore = boxes.size();  // triangles that crossed in the last result
-    for (int round = 0; round < kFoldRetryLocalRounds; ++round) {
-      const std::vector<GuardBox> more = retry(boxes);
-      if (more.empty() || more.size() >= crossingBefore)
-        break;  // none left (or threw), no progress
-      crossingBefore = more.size();
-      boxes.insert(boxes.end(), more.begin(), more.end());
-    }
-    // Always, even after a box retry without crossings: on block.stp's surface
-    // 83 the box retry left 98.3% of the triangles good, the whole-patch one 99%.
-    retry({});
+    runFoldRetryRounds(boxesAround(soup, pairs), kFoldRetryLocalRounds, retry);
     mesh_ = std::move(kept);
     result.foldRetries = 1;
   }
