@@ -6,9 +6,9 @@ namespace remesh6d {
 
 // atSharpCorners: the triangle's smallest angle is at a CAD point between two
 // curve edges of the patch, so the corner has that triangle alone, and the
-// curves leave the point at less than theta_min / 2 (their tangents, in 6D): no
-// mesh of the model avoids it, and the quality asked does not count it
-// (qualityReached). onCurves: its three corners are curve nodes
+// curves leave the point at less than theta_min / 2 (6D, PatchJob::cornerCosine):
+// once the first curve edges are short, no sampling avoids it, and the quality
+// asked does not count it (qualityReached). onCurves: its three corners are curve nodes
 // (faces narrower than the curve stage's floor, cusps; an inner edge may still
 // be flipped). inside: at least one free vertex.
 struct BadTriangles {

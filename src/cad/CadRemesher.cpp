@@ -353,10 +353,11 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     ps.stats.foldRetries = std::min<std::int64_t>(1, ps.stats.foldRetries);
     ps.curveNodesKept = kept[i];
     ps.quality = gmshCall("surface " + std::to_string(sp.tag), [&] {
+      // badTriangles queries the CAD curves at the patch's corners.
+      ps.bad = jobs[i]->badTriangles(used);
       return summarizeQuality(mesh, used.normalWeight(), used.targetLength, &jobs[i]->surface(),
                               used.inversionAngleDeg, &sp.faceValues);  // the written view
     });
-    ps.bad = jobs[i]->badTriangles(used);
     ps.qualityReached =
         qualityReached(ps.quality, sp.faceValues, used.minAngleDeg, ps.bad.atSharpCorners);
     ps.goodFraction = goodShare(sp.faceValues, used.minAngleDeg, ps.bad.atSharpCorners);

@@ -45,6 +45,10 @@ CornerRepairCounts repairCornerNeedles(
   std::vector<Folds> foldsOf(jobs.size());
   while (counts.rounds < kCornerRepairRounds && counts.undone < kCornerRepairRounds) {
     // The angles alone: a patch's inverted triangles are no needle to split.
+    // Triangles forced by a narrow CAD corner are not set aside here, as they
+    // are in the patch's verdict: the rounds, and so the meshes, stay those
+    // measured before that rule (session 12); needleCurveEdges only splits a
+    // first edge longer than twice the finest at its point anyway.
     std::vector<std::vector<CurveEdgeSplit>> found(jobs.size());
     parallelFor(jobs.size(), threads, [&](std::size_t i) {
       const auto angles = faceMinAngles(jobs[i]->mesh(), options.normalWeight());

@@ -398,17 +398,20 @@ double PatchJob::cornerCosine(TriMesh::Index point, TriMesh::Index a, TriMesh::I
     }
     return false;
   };
+  // Unknown (no chain ends there, a curve missing): a straight corner, so that
+  // the triangle counts against its patch; the triangle's own sides would be
+  // the chords this measure is there to replace.
+  constexpr double kUnknown = -1.0;
   Vec3 xa, na, xb, nb;
+  if (!nearPoint(a, xa, na) || !nearPoint(b, xb, nb)) return kUnknown;
   const Vec3 &xp = mesh_.position(point), &np = mesh_.normal(point);
-  if (!nearPoint(a, xa, na) || !nearPoint(b, xb, nb)) {
-    xa = mesh_.position(a);
-    na = mesh_.normal(a);
-    xb = mesh_.position(b);
-    nb = mesh_.normal(b);
-  }
   const double pa = metric.squaredLength(xp, np, xa, na), pb = metric.squaredLength(xp, np, xb, nb);
   const double ab = metric.squaredLength(xa, na, xb, nb);
-  return pa > 0 && pb > 0 ? (pa + pb - ab) / (2.0 * std::sqrt(pa * pb)) : 1.0;
+  if (!(pa > 0 && pb > 0)) return kUnknown;
+  // At a conical point (zero normal) the lifts are taken along each side, ab
+  // keeps the normals' jump while pa and pb do not, and the cosine falls below
+  // -1: such a corner has no 6D angle to force, it is never excused.
+  return std::clamp((pa + pb - ab) / (2.0 * std::sqrt(pa * pb)), -1.0, 1.0);
 }
 
 std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& options) const {

@@ -60,8 +60,10 @@ class PatchJob {
   BadTriangles badTriangles(const RemeshOptions& options) const;
 
   // Cosine of the 6D angle at the CAD point `point` between the curves of the
-  // chain edges point-a and point-b, from their tangents there (short chords):
-  // the corner's own angle, whatever the curve stage's spacing.
+  // chain edges point-a and point-b, from chords of a thousandth of those edges'
+  // parameter spans: the corner's angle as the curves leave the point, which
+  // the curve stage's spacing does not change. -1 when it cannot be measured
+  // (no chain ends at the point along a or b) and at a conical point.
   double cornerCosine(TriMesh::Index point, TriMesh::Index a, TriMesh::Index b,
                       const Metric6D& metric) const;
 

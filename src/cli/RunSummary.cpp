@@ -48,6 +48,14 @@ void printSummary(std::ostream& out, const RunSummary& s) {
   if (s.cornerSplits + s.cornerUndone > 0)
     out << "Info    : corner repair: " << s.cornerSplits << " curve edges split in "
         << s.cornerRounds << " rounds, " << s.cornerUndone << " undone\n";
+  if (s.forcedCornerTriangles > 0) {
+    out << "Info    : " << s.forcedCornerTriangles
+        << " triangles alone in CAD corners narrower than theta_min / 2, not counted against"
+           " their surfaces:";
+    for (std::size_t i = 0; i < s.forcedCornerSurfaces.size(); ++i)
+      out << (i ? ", " : " ") << s.forcedCornerSurfaces[i];
+    out << "\n";
+  }
   out << "Info    : time";
   double total = 0.0;
   for (const auto& [name, t] : s.phaseSeconds) {
@@ -104,7 +112,7 @@ void writeJsonReport(const std::string& file, const std::string& path, const Run
     if (s.cad)
       f << "  \"corner_repair\": {\"curve_edges_split\": " << s.cornerSplits
         << ", \"rounds\": " << s.cornerRounds << ", \"rounds_undone\": " << s.cornerUndone
-        << "},\n";
+        << "},\n  \"forced_corner_triangles\": " << s.forcedCornerTriangles << ",\n";
     f << "  \"seconds\": {";
     for (std::size_t i = 0; i < s.phaseSeconds.size(); ++i)
       f << (i ? ", " : "") << "\"" << s.phaseSeconds[i].first << "\": " << s.phaseSeconds[i].second;

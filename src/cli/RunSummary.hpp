@@ -23,6 +23,10 @@ struct RunSummary {
   bool cad = false;
   long cornerSplits = 0;
   int cornerRounds = 0, cornerUndone = 0;
+  // CAD runs: triangles alone in a CAD corner narrower than theta_min / 2, which
+  // the quality asked does not count (BadTriangles), and the surfaces they are on.
+  long forcedCornerTriangles = 0;
+  std::vector<int> forcedCornerSurfaces;
   long initialTriangles = 0;
   std::vector<std::pair<std::string, double>> phaseSeconds;  // in run order
   bool qualityReached = true;

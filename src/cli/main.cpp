@@ -132,6 +132,10 @@ int runCad(const CommandLine& cl) {
   q.lengthMin = 1e300;
   double inRange = 0.0;
   for (const CadPatchSummary& p : r.patches) {
+    if (p.bad.atSharpCorners > 0) {
+      s.forcedCornerTriangles += p.bad.atSharpCorners;
+      s.forcedCornerSurfaces.push_back(p.tag);
+    }
     q.inverted += p.quality.inverted;
     q.edges += p.quality.edges;
     q.lengthMin = std::min(q.lengthMin, p.quality.lengthMin);

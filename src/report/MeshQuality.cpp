@@ -90,7 +90,7 @@ double goodShare(const std::vector<double>& minAngles, double minAngleDeg, long 
   if (counted <= 0) return 1.0;
   const auto good = std::count_if(minAngles.begin(), minAngles.end(),
                                   [&](double a) { return a >= 0.5 * minAngleDeg; });
-  return static_cast<double>(good) / static_cast<double>(counted);
+  return std::min(1.0, static_cast<double>(good) / static_cast<double>(counted));
 }
 
 bool qualityReached(const QualitySummary& q, const std::vector<double>& minAngles,

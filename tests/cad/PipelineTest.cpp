@@ -480,7 +480,7 @@ TEST_CASE("pipeline: a patch below the quality asked says where its bad triangle
   // The triangle a CAD corner forces does not hold its patch below the quality:
   // hammer.iges's faces 11 and 17 have 5 triangles each, one of them alone in a
   // CAD corner whose curves leave the point at less than 15 degrees (6D, from
-  // their tangents), which every mesh of the model has. They were reported
+  // their tangents), which no sampling of the curves avoids. They were reported
   // below the quality asked (80% of 5 triangles) until session 12.
   const CadRemeshSummary hammer = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/hammer.iges",
                                                 (dir / "hammer.msh").string(), o);

@@ -9,7 +9,8 @@
 using namespace remesh6d;
 
 TEST_CASE("quality asked: 99% of the triangles at theta_min / 2, forced ones aside") {
-  const QualitySummary sound;  // no inverted face
+  QualitySummary sound;
+  sound.inverted = 0;  // measured: no inverted face
   // Five triangles, one of them at 10 degrees, against theta_min = 30: 80%.
   const std::vector<double> small{10.0, 40.0, 45.0, 50.0, 55.0};
   CHECK(goodShare(small, 30.0) == doctest::Approx(0.8));
