@@ -57,6 +57,13 @@ CurvePoint GmshCurve::evaluate(double t) const {
   return c;
 }
 
+Vec3 GmshCurve::pointAt(int tag, double t) {
+  Buffers& b = buffers();
+  b.t[0] = t;
+  gmsh::model::getValue(1, tag, b.t, b.x);
+  return vec(b.x);
+}
+
 // Newton on |C(t) - p|^2 with a halving line search, t clamped to the bounds
 // (chains run from t0 to t1, closed curves included, so no wrap is needed).
 bool GmshCurve::newton(const Vec3& p, double& t) const {

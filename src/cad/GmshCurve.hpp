@@ -23,6 +23,9 @@ class GmshCurve : public Curve {
 
   CurvePoint closestPoint(const Vec3& p, const double* hint) const override;
   CurvePoint evaluate(double t) const override;
+  // The point at parameter t of curve `tag`, for a caller that needs no more
+  // (the constructor copies the curve's initial chain and asks for its bounds).
+  static Vec3 pointAt(int tag, double t);
   double firstParameter() const override { return t0_; }
   double lastParameter() const override { return t1_; }
   int tag() const { return tag_; }

@@ -205,7 +205,9 @@ std::map<int, std::vector<CurveNode>> PatchJob::conform(const CurveTargets& targ
       if (found && i + 1 == next.size() && next.size() > 1 && next.front() == next.back())
         t = target->second.back().t;
       if (!found) {
-        t = tOfOld.count(next[i]) ? tOfOld[next[i]] : 0.0;
+        const auto old = tOfOld.find(next[i]);
+        t = old != tOfOld.end() ? old->second
+                                : parameterOn(tag, x, nextT.empty() ? nullptr : &nextT.back());
         kept[tag].push_back(CurveNode{x, t});
       }
       nextT.push_back(t);
@@ -214,6 +216,13 @@ std::map<int, std::vector<CurveNode>> PatchJob::conform(const CurveTargets& targ
     chainT_[tag] = std::move(nextT);
   }
   return kept;
+}
+
+double PatchJob::parameterOn(int tag, const Vec3& x, const double* hint) const {
+  const auto curve = std::find_if(model_->curves.begin(), model_->curves.end(),
+                                  [&](const CadCurve& c) { return c.tag == tag; });
+  if (curve == model_->curves.end()) return hint ? *hint : 0.0;
+  return GmshCurve(*curve).closestPoint(x, hint).t;
 }
 
 RemeshStats PatchJob::remesh(const RemeshOptions& options) {
@@ -388,10 +397,7 @@ double PatchJob::cornerCosine(TriMesh::Index point, TriMesh::Index a, TriMesh::I
       } else {
         continue;
       }
-      const auto curve = std::find_if(model_->curves.begin(), model_->curves.end(),
-                                      [&](const CadCurve& c) { return c.tag == tag; });
-      if (curve == model_->curves.end()) return false;
-      x = GmshCurve(*curve).evaluate(tp + 1e-3 * (tv - tp)).x;
+      x = GmshCurve::pointAt(tag, tp + 1e-3 * (tv - tp));
       const Vec2 hint = surface_->blendParameters(mesh_.vertex(point).uv, mesh_.vertex(v).uv, 1e-3);
       n = surface_->closestPoint(x, &hint).n;
       return true;

@@ -92,6 +92,8 @@ class PatchJob {
   // remeshPatch renumbers the vertices (TriMesh::compact, sortForLocality):
   // the chains are found again by their positions, which locked vertices keep.
   void findChains(const std::map<int, std::vector<Vec3>>& positions);
+  // The parameter of x on curve `tag`, for a chain node whose t is not known.
+  double parameterOn(int tag, const Vec3& x, const double* hint) const;
   // Whether v is the node of a CAD point (a corner of the patch).
   bool isCadPoint(TriMesh::Index v) const {
     const int tag = mesh_.vertex(v).tag;
