@@ -161,7 +161,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
         patches[i].triangles.push_back(e);
       }
       for (const auto& s : samples[i]) {
-        const Along& a = along[{s.curve, s.index}];
+        const Along& a = along.at({s.curve, s.index});
         patches[i].sources.push_back(
             TriangleEstimate::Source{s.x, s.n, a.clearance, s.step, a.step, a.length});
       }
@@ -208,7 +208,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
               if (const auto gt = graded->find(s); gt != graded->end() && !gt->second.empty())
                 g = &gt->second;
             sides.push_back(std::make_unique<GmshCurveSide>(
-                c.tag, s, it->second->patch().normalSign, clearanceByTag[s], g));
+                c.tag, s, it->second->patch().normalSign, clearanceByTag.at(s), g));
             sidePtrs.push_back(sides.back().get());
           }
         // A free curve (no surface) keeps Gmsh's nodes: no normal to measure with.

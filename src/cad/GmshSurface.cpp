@@ -20,7 +20,7 @@ namespace {
 // and a fresh vector per call would allocate in the innermost loop.
 struct Buffers {
   std::vector<double> uv = std::vector<double>(2);
-  std::vector<double> x, d1, d2, n, xyz = std::vector<double>(3), closest, param;
+  std::vector<double> x, d1, n, xyz = std::vector<double>(3), closest, param;
 };
 Buffers& buffers() {
   thread_local Buffers b;
@@ -97,6 +97,8 @@ GmshSurface::GmshSurface(const CadPatch& patch)
     for (int i = 0; i <= count; ++i)
       ts[static_cast<std::size_t>(i)] = tmin[0] + (tmax[0] - tmin[0]) * i / count;
     if (!planar) {
+      // It throws where the curve has no image on the face (caught below).
+      const std::lock_guard<std::mutex> lock(gmshFailingCallMutex());
       gmsh::model::reparametrizeOnSurface(1, curve, ts, tag_, uv, which);
       return;
     }

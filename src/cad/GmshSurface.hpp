@@ -32,7 +32,7 @@ class GmshSurface : public Surface {
   // Counters of the slow paths, for the report on per-query costs.
   struct Counters {
     std::atomic<long> queries{0}, newtonFailures{0}, insideCalls{0}, trimmed{0};
-    std::atomic<long> iterations{0}, secondDerivatives{0}, parityTests{0}, acrossPole{0};
+    std::atomic<long> iterations{0}, parityTests{0}, acrossPole{0};
   };
   const Counters& counters() const { return *counters_; }
 

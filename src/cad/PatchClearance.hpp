@@ -15,7 +15,8 @@ namespace remesh6d {
 class PatchClearance {
  public:
   // Samples every boundary curve of `patch` (positions on the curve, normals of
-  // the patch interpolated from its initial curve nodes). `weight` is h s.
+  // the patch at their projections from the blended uv of the initial curve
+  // nodes around them). `weight` is h s.
   PatchClearance(const CadPatch& patch, const CadModelData& model, const GmshSurface& surface,
                  double weight);
 

@@ -264,7 +264,6 @@ TriMesh::Index TriMesh::split(Index h, const Vertex& vertex, bool onFeature) {
     link(h, 3 * g3);  // a->v with v->a
     link(3 * f2, g);  // v->b with b->v
     edgeLocked_[h] = edgeLocked_[3 * g3] = edgeLocked_[3 * f2] = edgeLocked_[g] = locked;
-    (void)d;
   } else {
     he_[h].opposite = kInvalid;
     he_[3 * f2].opposite = kInvalid;
@@ -530,12 +529,6 @@ TriMesh::Index TriMesh::numBoundaryEdges() const {
 int TriMesh::eulerCharacteristic() const {
   const Index edges = (3 * numFaces_ + numBoundaryEdges()) / 2;
   return numVertices_ - edges + numFaces_;
-}
-
-std::size_t TriMesh::memoryBytes() const {
-  return vertices_.capacity() * sizeof(Vertex) + he_.capacity() * sizeof(HalfedgeSlot) +
-         edgeLocked_.capacity() +
-         (freeFaces_.capacity() + freeVertices_.capacity()) * sizeof(Index);
 }
 
 }  // namespace remesh6d

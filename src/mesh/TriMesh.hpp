@@ -174,8 +174,6 @@ class TriMesh {
   int eulerCharacteristic() const;
   Index numBoundaryEdges() const;
 
-  std::size_t memoryBytes() const;
-
  private:
   Index newFace(Index a, Index b, Index c);
   void setCorners(Index f, Index a, Index b, Index c);

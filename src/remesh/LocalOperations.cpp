@@ -102,11 +102,6 @@ double PatchRemesher::minAngleCosine(Index a, Index b, Index c) const {
                                 mesh_.normal(b), mesh_.position(c), mesh_.normal(c));
 }
 
-double PatchRemesher::minAngle(Index a, Index b, Index c) const {
-  return metric_.minAngle(mesh_.position(a), mesh_.normal(a), mesh_.position(b), mesh_.normal(b),
-                          mesh_.position(c), mesh_.normal(c));
-}
-
 bool PatchRemesher::isFlatQuad(Index a, Index b, Index c, Index d) const {
   // The Gram determinant of b - a, c - a, d - a in R^6 is the squared volume of the
   // tetrahedron; relative to the three squared lengths it is a squared height ratio.
@@ -136,11 +131,6 @@ bool PatchRemesher::landsOnNeighbour(Index v, const Vec3& x) const {
                        options_.minEdgeLength * options_.minEdgeLength;
   });
   return near;
-}
-
-double PatchRemesher::faceMinAngle(Index f) const {
-  const auto t = mesh_.faceVertices(f);
-  return minAngle(t[0], t[1], t[2]);
 }
 
 PatchRemesher::Index PatchRemesher::splitEdge(Index h) {

@@ -46,12 +46,10 @@ class PatchRemesher {
   double normalCos(Index a, Index b, Index c) const;
   // normalCos of an existing face, cached until the face changes.
   double faceNormalCos(Index f);
-  double minAngle(Index a, Index b, Index c) const;
   double minAngleCosine(Index a, Index b, Index c) const;  // for comparisons
   double length(Index a, Index b) const;
   // The four lifted points lie in one plane of R^6 (up to rounding).
   bool isFlatQuad(Index a, Index b, Index c, Index d) const;
-  double faceMinAngle(Index f) const;
   // v moved to x would lie within the smallest edge length of a neighbour.
   bool landsOnNeighbour(Index v, const Vec3& x) const;
 
@@ -104,8 +102,8 @@ class PatchRemesher {
   double cosInversion_;
   double cosSplitGuard_;      // the split rule's threshold: cosInversion_ or stricter
   double cosNearlyInverted_;  // a few degrees inside the inversion threshold
-  double longLength_;         // 1.5 L: SAMPLING splits beyond it
-  double shortLength_;        // L / 2: OPTIMIZING collapses below it
+  double longLength_;         // 1.5 L: the longest edge a collapse may make
+  double shortLength_;        // L / 2: a locked edge shorter than this sets a local size
   double minAngle_;           // theta_min (radians)
   double cosHalfMinAngle_;    // cos(theta_min / 2): below theta_min / 2 a triangle is bad
   double maxAngle_;           // theta_max = 180 deg - 2 theta_min

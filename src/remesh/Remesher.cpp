@@ -11,9 +11,7 @@ namespace {
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
-}  // namespace
 
-namespace {
 void validate(const RemeshOptions& options) {
   if (!(options.targetLength > 0.0)) throw std::invalid_argument("target length must be > 0");
   if (!(options.anisotropy >= 0.0)) throw std::invalid_argument("anisotropy must be >= 0");

@@ -41,6 +41,8 @@ double goodShare(const std::vector<double>& minAngles, double minAngleDeg, long 
 // The quality asked of a patch (the CLI's exit status 1 when a patch misses it):
 // no inverted face, and at least 99% of the triangles not forced with a
 // smallest 6D angle >= theta_min / 2. `minAngles` as returned by faceMinAngles.
+// An inverted count below 0 (not measured) passes: CornerRepair asks for the
+// angles' verdict alone that way.
 bool qualityReached(const QualitySummary& quality, const std::vector<double>& minAngles,
                     double minAngleDeg, long forced = 0);
 
