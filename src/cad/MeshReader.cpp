@@ -225,54 +225,81 @@ std::array<Vec3, 3> CadReference::cornerNormals(const Vec3& a, const Vec3& b, co
 SurfacePoint CadReference::closest(const Vec3& p, const Vec3* facing, std::size_t* patchOut) const {
   // Nearest fine-mesh points per patch (pruned by the patch boxes), then exact
   // projections from them, nearest fine mesh first; a patch whose fine mesh is
-  // farther than the best exact distance plus its chord cannot win.
+  // farther than the best exact distance plus its chord cannot win. The answer
+  // is the nearest exact point, and with `facing`, of those within `tie` of it
+  // the one whose normal is nearest `facing`; equal ones go to the lower patch.
+  // So it depends neither on the order of the patches nor on the threads.
+  struct Box {
+    double distance;  // lower bound of the patch's distance
+    std::size_t patch;
+  };
   struct Candidate {
     std::size_t patch;
-    double distance;  // box lower bound, then fine-mesh distance
+    double distance;  // fine-mesh distance, then exact distance
     TriangleTree::Hit hit;
+    SurfacePoint point;
   };
-  thread_local std::vector<Candidate> order;
+  thread_local std::vector<Box> order;
   thread_local std::vector<Candidate> hits;
   order.clear();
   hits.clear();
   for (std::size_t i = 0; i < patches_.size(); ++i) {
     const BoundingBox& b = patches_[i]->box;
-    order.push_back({i, (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0).norm(), {}});
+    order.push_back({(b.min - p).cwiseMax(p - b.max).cwiseMax(0.0).norm(), i});
   }
-  std::sort(order.begin(), order.end(),
-            [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
+  const double tie = facing ? kCoincidentTolerance * model_.box.diagonal() : 0.0;
+  // Only the few boxes within the bound are ever taken, so they come off a heap:
+  // sorting all of block.stp's 533 boxes per query was 80% of its judge's time.
+  const auto fartherBox = [](const Box& a, const Box& b) {
+    return a.distance > b.distance || (a.distance == b.distance && a.patch > b.patch);
+  };
+  std::make_heap(order.begin(), order.end(), fartherBox);
   double best = std::numeric_limits<double>::infinity();
-  for (const Candidate& c : order) {
-    const double bound = best + 2.0 * maxChord_;
+  for (auto end = order.end(); end != order.begin(); --end) {
+    std::pop_heap(order.begin(), end, fartherBox);
+    const Box& c = *(end - 1);
+    const double bound = best + 2.0 * maxChord_ + tie;
     if (c.distance > bound) break;
-    Candidate h = c;
-    h.hit = patches_[c.patch]->tree->closest(p, bound * bound);
+    Candidate h{c.patch, 0.0, patches_[c.patch]->tree->closest(p, bound * bound), {}};
     if (h.hit.triangle < 0) continue;
     h.distance = std::sqrt(h.hit.squaredDistance);
     best = std::min(best, h.distance);
     hits.push_back(h);
   }
-  std::sort(hits.begin(), hits.end(),
-            [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
-  SurfacePoint answer;
-  double answerD = std::numeric_limits<double>::infinity();
-  const double tie = facing ? kCoincidentTolerance * model_.box.diagonal() : 0.0;
-  for (const Candidate& c : hits) {
+  std::sort(hits.begin(), hits.end(), [](const Candidate& a, const Candidate& b) {
+    return a.distance < b.distance || (a.distance == b.distance && a.patch < b.patch);
+  });
+  double nearest = std::numeric_limits<double>::infinity();
+  std::size_t projected = 0;
+  for (Candidate& c : hits) {
     const Patch& patch = *patches_[c.patch];
-    if (c.distance - patch.chord > answerD + tie) continue;
+    if (c.distance - patch.chord > nearest + tie) continue;
     const auto& uv = patch.data->cornerUV[c.hit.triangle];
     const Vec2 hint =
         c.hit.barycentric[0] * uv[0] + c.hit.barycentric[1] * uv[1] + c.hit.barycentric[2] * uv[2];
-    const SurfacePoint s = patch.surface->closestPoint(p, &hint);
-    const double d = (s.x - p).norm();
-    const bool tied = facing && std::abs(d - answerD) <= tie;
-    if (tied ? s.n.dot(*facing) > answer.n.dot(*facing) : d < answerD) {
-      answerD = std::min(d, answerD);
-      answer = s;
-      if (patchOut) *patchOut = c.patch;
-    }
+    c.point = patch.surface->closestPoint(p, &hint);
+    c.distance = (c.point.x - p).norm();
+    nearest = std::min(nearest, c.distance);
+    hits[projected++] = c;
   }
-  return answer;
+  const Candidate* answer = nullptr;
+  for (std::size_t i = 0; i < projected; ++i) {
+    const Candidate& c = hits[i];
+    if (c.distance > nearest + tie) continue;
+    if (!answer) {
+      answer = &c;
+      continue;
+    }
+    const double facingC = facing ? c.point.n.dot(*facing) : 0.0;
+    const double facingA = facing ? answer->point.n.dot(*facing) : 0.0;
+    if (facingC != facingA ? facingC > facingA
+                           : (c.distance != answer->distance ? c.distance < answer->distance
+                                                             : c.patch < answer->patch))
+      answer = &c;
+  }
+  if (!answer) return SurfacePoint{};
+  if (patchOut) *patchOut = answer->patch;
+  return answer->point;
 }
 
 std::vector<WeightedPoint> CadReference::sample(std::size_t count) const {

@@ -263,6 +263,18 @@ TEST_CASE("judge/cad: a filleted box from cad_inputs, Gmsh's mesh is closed and 
   CHECK(f.meshToSurface.rms < f.meshToSurface.max);
   CHECK(f.normalMaxUnorientedDeg < 45.0);
   CHECK(f.referenceArea == doctest::Approx(f.meshArea).epsilon(0.01));
+  // CadReference::closest answers by distance, facing and patch number, not by
+  // the order it met the patches in: the same figures on 1 and 2 threads (the
+  // RMS up to the order of its sum, which the threads split).
+  o.threads = 1;
+  const JudgeFigures one = judgeMesh(mesh, cad.reference(), o);
+  o.threads = 2;
+  const JudgeFigures two = judgeMesh(mesh, cad.reference(), o);
+  CHECK(one.hausdorff == two.hausdorff);
+  CHECK(one.meshToSurface.rms == doctest::Approx(two.meshToSurface.rms).epsilon(1e-12));
+  CHECK(one.surfaceToMesh.max == two.surfaceToMesh.max);
+  CHECK(one.normalMaxDeg == two.normalMaxDeg);
+  CHECK(one.inverted == two.inverted);
 }
 
 TEST_CASE("judge/cad: remesh6d stats end to end, and its one-line errors") {
