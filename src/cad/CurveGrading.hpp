@@ -11,7 +11,7 @@
 #include "cad/CadModelData.hpp"
 #include "cad/PatchStage.hpp"
 #include "remesh/GradedSizes.hpp"
-#include "remesh/Remesher.hpp"
+#include "remesh/CurveStage.hpp"
 
 namespace remesh6d {
 

@@ -7,7 +7,7 @@
 #include "cad/CadModelData.hpp"
 #include "geometry/Surface.hpp"
 #include "remesh/GradedSizes.hpp"
-#include "remesh/Remesher.hpp"
+#include "remesh/CurveStage.hpp"
 
 namespace remesh6d {
 

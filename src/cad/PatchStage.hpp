@@ -14,6 +14,7 @@
 #include "cad/GmshSurface.hpp"
 #include "mesh/TriMesh.hpp"
 #include "metric/Metric6D.hpp"
+#include "remesh/CurveStage.hpp"
 #include "remesh/Remesher.hpp"
 
 namespace remesh6d {

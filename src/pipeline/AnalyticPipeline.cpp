@@ -6,6 +6,7 @@
 
 #include "initial/InitialMesh.hpp"
 #include "metric/Metric6D.hpp"
+#include "remesh/CurveStage.hpp"
 #include "remesh/Remesher.hpp"
 
 namespace remesh6d {

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "metric/Metric6D.hpp"
-#include "remesh/Remesher.hpp"
+#include "remesh/CurveStage.hpp"
 
 namespace remesh6d {
 

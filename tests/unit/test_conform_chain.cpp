@@ -7,7 +7,7 @@
 
 #include "PlaneSurface.hpp"
 #include "mesh/TriMesh.hpp"
-#include "remesh/Remesher.hpp"
+#include "remesh/CurveStage.hpp"
 
 using namespace remesh6d;
 using remesh6d::testing::PlaneSurface;
