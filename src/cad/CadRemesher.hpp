@@ -10,7 +10,7 @@
 
 #include "cad/BadTriangles.hpp"
 #include "cad/CadLoader.hpp"
-#include "cad/CornerRepair.hpp"
+#include "cad/CornerRepairCounts.hpp"
 #include "geometry/Vec.hpp"
 #include "remesh/RemeshOptions.hpp"
 #include "remesh/RemeshStats.hpp"

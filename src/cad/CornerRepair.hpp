@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cad/CadModelData.hpp"
+#include "cad/CornerRepairCounts.hpp"
 #include "cad/PatchStage.hpp"
 
 namespace remesh6d {
@@ -21,12 +22,6 @@ namespace remesh6d {
 // On block.stp (default options) 856 curve edges are split in 8 rounds, and
 // one more round is undone (measured, `-v 1`).
 inline constexpr int kCornerRepairRounds = 8;
-
-struct CornerRepairCounts {
-  long splits = 0;  // curve edges split, in the rounds kept
-  int rounds = 0;   // rounds kept
-  int undone = 0;   // rounds undone
-};
 
 // Splits, on patches below the quality asked, the curve edges that
 // PatchJob::needleCurveEdges finds, and calls `rerun` (conform, then remesh)

@@ -6,16 +6,12 @@
 
 #include "cad/CadModelData.hpp"
 #include "geometry/Surface.hpp"
-#include "remesh/GradedSizes.hpp"
 #include "remesh/CurveStage.hpp"
+#include "remesh/GradedSizes.hpp"
 
 namespace remesh6d {
 
 class PatchClearance;
-
-// True when the surface derivatives [Su, Sv] (6 numbers, Gmsh's layout) are
-// degenerate: a pole or an apex, where getNormal cannot be trusted.
-bool isSingular(const std::vector<double>& d1);
 
 class GmshCurve : public Curve {
  public:

@@ -9,7 +9,6 @@
 #include <limits>
 #include <string>
 
-#include "cad/GmshCurve.hpp"
 #include "cad/GmshSession.hpp"
 
 namespace remesh6d {
@@ -32,6 +31,15 @@ Vec3 vec(const std::vector<double>& a, std::size_t i = 0) {
 }
 
 }  // namespace
+
+// At a pole OCC may return a finite but meaningless normal (on sphere_rhino.igs
+// (0, -0.45, 0.89) at the north pole): the parametrization's degeneracy is the
+// reliable test.
+bool isSingular(const std::vector<double>& d1) {
+  const Vec3 su(d1[0], d1[1], d1[2]), sv(d1[3], d1[4], d1[5]);
+  const double scale = std::max(su.squaredNorm(), sv.squaredNorm());
+  return !(su.cross(sv).norm() > 1e-8 * scale) || !(scale > 0);
+}
 
 GmshSurface::GmshSurface(const CadPatch& patch)
     : tag_(patch.tag),

@@ -12,6 +12,10 @@
 
 namespace remesh6d {
 
+// True when the surface derivatives [Su, Sv] (6 numbers, Gmsh's layout) are
+// degenerate: a pole or an apex, where getNormal cannot be trusted.
+bool isSingular(const std::vector<double>& d1);
+
 class GmshSurface : public Surface {
  public:
   // `patch` gives the tag, the orientation sign, the periodicity and the initial

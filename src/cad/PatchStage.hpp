@@ -11,6 +11,7 @@
 
 #include "cad/BadTriangles.hpp"
 #include "cad/CadModelData.hpp"
+#include "cad/CurveTargets.hpp"
 #include "cad/GmshSurface.hpp"
 #include "mesh/TriMesh.hpp"
 #include "metric/Metric6D.hpp"
@@ -18,9 +19,6 @@
 #include "remesh/Remesher.hpp"
 
 namespace remesh6d {
-
-// Resampled nodes of every curve, by curve tag (ends: the CAD points).
-using CurveTargets = std::map<int, std::vector<CurveNode>>;
 
 // A curve edge to split: the curve and its ends (parameter and position).
 struct CurveEdgeSplit {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "cad/CadModelData.hpp"
-#include "cad/PatchStage.hpp"
+#include "cad/CurveTargets.hpp"
 
 namespace remesh6d {
 
