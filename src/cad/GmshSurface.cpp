@@ -112,9 +112,9 @@ GmshSurface::GmshSurface(const CadPatch& patch)
     }
     gmsh::model::getValue(1, curve, ts, xyz);
     uv.resize(2 * ts.size());
-    const Eigen::Matrix2d gram = axes.transpose() * axes;
+    const Eigen::LDLT<Eigen::Matrix2d> gram(axes.transpose() * axes);
     for (std::size_t i = 0; i < ts.size(); ++i) {
-      const Vec2 w = gram.ldlt().solve(axes.transpose() * (vec(xyz, i) - origin));
+      const Vec2 w = gram.solve(axes.transpose() * (vec(xyz, i) - origin));
       uv[2 * i] = w.x();
       uv[2 * i + 1] = w.y();
     }
