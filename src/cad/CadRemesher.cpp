@@ -200,7 +200,13 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
         conformAll(which);
         remeshAll(which);
       });
+  summary.cornerWidening =
+      widenNarrowCorners(jobs, targets, used, threads, stats, kept, [&](const auto& which) {
+        conformAll(which);
+        remeshAll(which);
+      });
   const CornerRepairCounts& repair = summary.cornerRepair;
+  const CornerRepairCounts& widened = summary.cornerWidening;
   summary.patchSeconds = since(t);
 
   // ---- per-patch results and quality (no Gmsh writes yet) ----
@@ -267,6 +273,11 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
               ? "; corner repair: " + std::to_string(repair.splits) + " curve edges split in " +
                     std::to_string(repair.rounds) + " rounds, " + std::to_string(repair.undone) +
                     " undone"
+              : "") +
+         (widened.splits + widened.undone > 0
+              ? "; narrow corners: " + std::to_string(widened.splits) +
+                    " curve nodes taken off in " + std::to_string(widened.rounds) + " rounds, " +
+                    std::to_string(widened.undone) + " undone"
               : ""));
 
   // ---- stitch, volume, write ----

@@ -59,6 +59,7 @@ struct CadRemeshSummary {
   std::vector<int> degraded;             // tags of patches below the quality asked
   RemeshStats stats;
   CornerRepairCounts cornerRepair;
+  CornerRepairCounts cornerWidening;  // widenNarrowCorners: `splits` are nodes taken off
   int threads = 1;
   double loadSeconds = 0, initialMeshSeconds = 0, extractSeconds = 0, curveSeconds = 0,
          patchSeconds = 0, stitchSeconds = 0, volumeSeconds = 0, writeSeconds = 0, totalSeconds = 0;

@@ -36,4 +36,16 @@ CornerRepairCounts repairCornerNeedles(
     const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
     std::vector<long>& kept, const std::function<void(const std::vector<std::size_t>&)>& rerun);
 
+// At narrow CAD corners (cusps, wedges; PatchJob::narrowCornerNodes), on
+// every patch, takes the first curve node off both curves, so that the
+// excused corner triangle spans the needles beside it, and remeshes the
+// patches along them again. A round is kept only when those patches have, in
+// all, fewer triangles below theta_min / 2 outside narrow corners, none of
+// them more, and no new folds; otherwise undone as in repairCornerNeedles
+// (same rounds, same counts; `splits` counts the nodes taken off).
+CornerRepairCounts widenNarrowCorners(
+    std::vector<std::unique_ptr<PatchJob>>& jobs, CurveTargets& targets,
+    const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
+    std::vector<long>& kept, const std::function<void(const std::vector<std::size_t>&)>& rerun);
+
 }  // namespace remesh6d

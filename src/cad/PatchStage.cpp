@@ -350,30 +350,47 @@ bool PatchJob::conformsTo(const CurveTargets& targets, const std::set<int>& curv
   return true;
 }
 
+PatchJob::BadKind PatchJob::badKind(TriMesh::Index f, const Metric6D& metric, double badCos,
+                                    int* corner) const {
+  const auto t = mesh_.faceVertices(f);
+  double l[3];  // l[i]: squared 6D side from t[i] to t[i + 1], opposite t[i + 2]
+  for (int i = 0; i < 3; ++i)
+    l[i] = metric.squaredLength(mesh_.position(t[i]), mesh_.normal(t[i]),
+                                mesh_.position(t[(i + 1) % 3]), mesh_.normal(t[(i + 1) % 3]));
+  if (Metric6D::minAngleCosineFromSquares(l[0], l[1], l[2]) <= badCos) return BadKind::kGood;
+  // The smallest angle is at the corner opposite the shortest side; forced
+  // when that corner is a CAD point between two curve edges of the patch.
+  const int shortest = l[0] <= l[1] && l[0] <= l[2] ? 0 : (l[1] <= l[2] ? 1 : 2);
+  const int c = (shortest + 2) % 3;
+  if (corner) *corner = c;
+  const TriMesh::Index out = 3 * f + c, in = TriMesh::prev(out);
+  if (isCadPoint(t[c]) && mesh_.isLockedEdge(out) && mesh_.isLockedEdge(in) &&
+      cornerCosine(t[c], t[(c + 1) % 3], t[(c + 2) % 3], metric) > badCos)
+    return BadKind::kAtSharpCorner;
+  if (mesh_.isLocked(t[0]) && mesh_.isLocked(t[1]) && mesh_.isLocked(t[2]))
+    return BadKind::kOnCurves;
+  return BadKind::kInside;
+}
+
 BadTriangles PatchJob::badTriangles(const RemeshOptions& options) const {
   const Metric6D metric(options.normalWeight());
   const double badCos = std::cos(0.5 * options.minAngleDeg * kDegree);
   BadTriangles bad;
   for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f) {
     if (!mesh_.faceAlive(f)) continue;
-    const auto t = mesh_.faceVertices(f);
-    double l[3];  // l[i]: squared 6D side from t[i] to t[i + 1], opposite t[i + 2]
-    for (int i = 0; i < 3; ++i)
-      l[i] = metric.squaredLength(mesh_.position(t[i]), mesh_.normal(t[i]),
-                                  mesh_.position(t[(i + 1) % 3]), mesh_.normal(t[(i + 1) % 3]));
-    if (Metric6D::minAngleCosineFromSquares(l[0], l[1], l[2]) <= badCos) continue;
-    // The smallest angle is at the corner opposite the shortest side; forced
-    // when that corner is a CAD point between two curve edges of the patch.
-    const int shortest = l[0] <= l[1] && l[0] <= l[2] ? 0 : (l[1] <= l[2] ? 1 : 2);
-    const int corner = (shortest + 2) % 3;
-    const TriMesh::Index out = 3 * f + corner, in = TriMesh::prev(out);
-    if (isCadPoint(t[corner]) && mesh_.isLockedEdge(out) && mesh_.isLockedEdge(in) &&
-        cornerCosine(t[corner], t[(corner + 1) % 3], t[(corner + 2) % 3], metric) > badCos)
-      ++bad.atSharpCorners;
-    else if (mesh_.isLocked(t[0]) && mesh_.isLocked(t[1]) && mesh_.isLocked(t[2]))
-      ++bad.onCurves;
-    else
-      ++bad.inside;
+    switch (badKind(f, metric, badCos, nullptr)) {
+      case BadKind::kGood:
+        break;
+      case BadKind::kAtSharpCorner:
+        ++bad.atSharpCorners;
+        break;
+      case BadKind::kOnCurves:
+        ++bad.onCurves;
+        break;
+      case BadKind::kInside:
+        ++bad.inside;
+        break;
+    }
   }
   return bad;
 }
@@ -480,6 +497,45 @@ std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& opti
       const std::size_t k = e->second.k;
       out.push_back(CurveEdgeSplit{e->second.curve, ts[k], ts[k + 1], mesh_.position(chain[k]),
                                    mesh_.position(chain[k + 1])});
+    }
+  }
+  return out;
+}
+
+std::vector<CurveNodeDrop> PatchJob::narrowCornerNodes(const RemeshOptions& options) const {
+  const Metric6D metric(options.normalWeight());
+  const double badCos = std::cos(0.5 * options.minAngleDeg * kDegree);
+  // The triangles at narrow CAD corners, and the nodes of the other bad
+  // triangles whose corners are all curve nodes: where the strip between the
+  // corner's two curves goes on narrower than its curve edges are long.
+  std::vector<std::pair<TriMesh::Index, int>> corners;
+  std::unordered_set<TriMesh::Index> inStrip;
+  for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f) {
+    if (!mesh_.faceAlive(f)) continue;
+    int corner = 0;
+    const BadKind kind = badKind(f, metric, badCos, &corner);
+    if (kind == BadKind::kAtSharpCorner) corners.emplace_back(f, corner);
+    if (kind != BadKind::kOnCurves) continue;
+    for (const TriMesh::Index v : mesh_.faceVertices(f)) inStrip.insert(v);
+  }
+  // The chain whose first (or last) edge is point-v, when v is not its other end.
+  const auto firstEdgeChain = [&](TriMesh::Index point, TriMesh::Index v) {
+    for (const auto& [tag, chain] : chains_) {
+      const std::size_t n = chain.size();
+      if (n < 3) continue;
+      if ((chain[0] == point && chain[1] == v) || (chain[n - 1] == point && chain[n - 2] == v))
+        return tag;
+    }
+    return -1;
+  };
+  std::vector<CurveNodeDrop> out;
+  for (const auto& [f, c] : corners) {
+    const auto t = mesh_.faceVertices(f);
+    const TriMesh::Index point = t[c], a = t[(c + 1) % 3], b = t[(c + 2) % 3];
+    if (!inStrip.count(a) && !inStrip.count(b)) continue;
+    for (const TriMesh::Index v : {a, b}) {
+      const int tag = isCadPoint(v) ? -1 : firstEdgeChain(point, v);
+      if (tag >= 0) out.push_back(CurveNodeDrop{tag, mesh_.position(v)});
     }
   }
   return out;

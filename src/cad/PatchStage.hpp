@@ -27,6 +27,12 @@ struct CurveEdgeSplit {
   Vec3 x0 = Vec3::Zero(), x1 = Vec3::Zero();
 };
 
+// A curve node to take out of the curve's targets: the curve, the node's position.
+struct CurveNodeDrop {
+  int curve = 0;
+  Vec3 x = Vec3::Zero();
+};
+
 class PatchJob {
  public:
   PatchJob(const CadPatch& patch, const CadModelData& model);
@@ -57,6 +63,15 @@ class PatchJob {
 
   // Its triangles below theta_min / 2, by where they are.
   BadTriangles badTriangles(const RemeshOptions& options) const;
+
+  // At a narrow CAD corner (a cusp of two tangent curves, a wedge) the strip
+  // between the two curves stays narrower than their edges for a while, and
+  // every triangle across it is a needle with its three corners on the curves.
+  // Only the corner's own triangle is excused, so the corner's first curve
+  // nodes are the ones to drop: that triangle then spans more of the strip
+  // (NarrowCornerRepair). The first nodes of both curves at each narrow corner
+  // whose triangle touches another such needle.
+  std::vector<CurveNodeDrop> narrowCornerNodes(const RemeshOptions& options) const;
 
   // Cosine of the 6D angle at the CAD point `point` between the curves of the
   // chain edges point-a and point-b, from chords of a thousandth of those edges'
@@ -93,6 +108,10 @@ class PatchJob {
   void findChains(const std::map<int, std::vector<Vec3>>& positions);
   // The parameter of x on curve `tag`, for a chain node whose t is not known.
   double parameterOn(int tag, const Vec3& x, const double* hint) const;
+  // Where triangle f is bad (BadTriangles); `corner` (when not null) gets the
+  // index in the face of its smallest angle's vertex when it is bad.
+  enum class BadKind { kGood, kAtSharpCorner, kOnCurves, kInside };
+  BadKind badKind(TriMesh::Index f, const Metric6D& metric, double badCos, int* corner) const;
   // Whether v is the node of a CAD point (a corner of the patch).
   bool isCadPoint(TriMesh::Index v) const {
     const int tag = mesh_.vertex(v).tag;

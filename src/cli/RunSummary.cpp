@@ -48,6 +48,9 @@ void printSummary(std::ostream& out, const RunSummary& s) {
   if (s.cornerSplits + s.cornerUndone > 0)
     out << "Info    : corner repair: " << s.cornerSplits << " curve edges split in "
         << s.cornerRounds << " rounds, " << s.cornerUndone << " undone\n";
+  if (s.widenedNodes + s.widenUndone > 0)
+    out << "Info    : narrow corners: " << s.widenedNodes << " curve nodes taken off in "
+        << s.widenRounds << " rounds, " << s.widenUndone << " undone\n";
   if (s.forcedCornerTriangles > 0) {
     out << "Info    : " << s.forcedCornerTriangles
         << " triangles alone in CAD corners narrower than theta_min / 2, not counted against"
@@ -112,6 +115,8 @@ void writeJsonReport(const std::string& file, const std::string& path, const Run
     if (s.cad)
       f << "  \"corner_repair\": {\"curve_edges_split\": " << s.cornerSplits
         << ", \"rounds\": " << s.cornerRounds << ", \"rounds_undone\": " << s.cornerUndone
+        << "},\n  \"narrow_corners\": {\"curve_nodes_taken_off\": " << s.widenedNodes
+        << ", \"rounds\": " << s.widenRounds << ", \"rounds_undone\": " << s.widenUndone
         << "},\n  \"forced_corner_triangles\": " << s.forcedCornerTriangles << ",\n";
     f << "  \"seconds\": {";
     for (std::size_t i = 0; i < s.phaseSeconds.size(); ++i)

@@ -23,6 +23,9 @@ struct RunSummary {
   bool cad = false;
   long cornerSplits = 0;
   int cornerRounds = 0, cornerUndone = 0;
+  // CAD runs: curve nodes taken off at narrow CAD corners, rounds kept and undone.
+  long widenedNodes = 0;
+  int widenRounds = 0, widenUndone = 0;
   // CAD runs: triangles alone in a CAD corner narrower than theta_min / 2, which
   // the quality asked does not count (BadTriangles), and the surfaces they are on.
   long forcedCornerTriangles = 0;

@@ -122,6 +122,9 @@ int runCad(const CommandLine& cl) {
   s.cornerSplits = r.cornerRepair.splits;
   s.cornerRounds = r.cornerRepair.rounds;
   s.cornerUndone = r.cornerRepair.undone;
+  s.widenedNodes = r.cornerWidening.splits;
+  s.widenRounds = r.cornerWidening.rounds;
+  s.widenUndone = r.cornerWidening.undone;
   s.lengthPercentiles = false;
   QualitySummary& q = s.quality;
   q.triangles = r.triangles;

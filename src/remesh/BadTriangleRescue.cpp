@@ -25,6 +25,7 @@ constexpr double kFirstStep = 0.25;    // of the shortest 3D edge at the vertex
 constexpr double kLastStep = 0.01;     // the search ends below this step (same unit)
 constexpr double kGain = 1e-12;        // a trial must beat the cosine by more than rounding
 constexpr double kNeedleLength = 2.0;  // the longest edge a needle's collapse may leave / target
+constexpr int kCapRounds = 3;          // rounds of splitBadCaps
 }  // namespace
 
 void PatchRemesher::rescueBadTriangles() {
@@ -145,6 +146,57 @@ bool PatchRemesher::raiseSmallestAngle(Index v) {
   pushLinkEdges(v);
   flipEdges();
   return true;
+}
+
+std::pair<long, long> PatchRemesher::countBadFaces() {
+  long bad = 0, inverted = 0;
+  for (Index f = 0; f < mesh_.faceSlots(); ++f) {
+    if (!mesh_.faceAlive(f)) continue;
+    const auto t = mesh_.faceVertices(f);
+    if (minAngleCosine(t[0], t[1], t[2]) > cosHalfMinAngle_) ++bad;
+    if (isFaceInverted(f)) ++inverted;
+  }
+  return {bad, inverted};
+}
+
+// OPTIMIZING's split rounds come before its last smoothing and collapses, which
+// make caps again: at its end, 66 of the 92 caps of one of fridge_opened's patches
+// could still be split. Each round here splits the long edge of every cap below
+// theta_min / 2, smooths, and runs the rescue again; a split next to the cap's
+// apex makes two needles, so the round is kept only when the patch then has fewer
+// bad triangles and no more inverted faces, and otherwise undone.
+void PatchRemesher::splitBadCaps() {
+  for (int round = 0; round < kCapRounds; ++round) {
+    const auto [bad, inverted] = countBadFaces();
+    if (bad == 0) return;
+    capSavedMesh_ = mesh_;
+    capSavedCos_ = faceNormalCos_;
+    capSavedSize_ = size_;
+    const RemeshStats savedStats = stats_;
+    long splits = 0;
+    const Index slots = mesh_.faceSlots();  // the faces the splits make wait for the next round
+    for (Index f = 0; f < slots; ++f) {
+      if (!mesh_.faceAlive(f)) continue;
+      double angles[3];
+      const auto t = mesh_.faceVertices(f);
+      metric_.angles(mesh_.position(t[0]), mesh_.normal(t[0]), mesh_.position(t[1]),
+                     mesh_.normal(t[1]), mesh_.position(t[2]), mesh_.normal(t[2]), angles);
+      const int largest = static_cast<int>(std::max_element(angles, angles + 3) - angles);
+      if (angles[largest] < maxAngle_ || *std::min_element(angles, angles + 3) >= 0.5 * minAngle_)
+        continue;
+      if (splitEdge(3 * f + (largest + 1) % 3) != TriMesh::kInvalid) ++splits;
+    }
+    if (splits == 0) return;
+    smoothAllVertices();
+    rescueBadTriangles();
+    const auto [badAfter, invertedAfter] = countBadFaces();
+    if (badAfter < bad && invertedAfter <= inverted) continue;
+    mesh_ = capSavedMesh_;
+    faceNormalCos_ = capSavedCos_;
+    size_ = capSavedSize_;
+    stats_ = savedStats;
+    return;
+  }
 }
 
 }  // namespace remesh6d

@@ -9,6 +9,7 @@
 //   smooth all vertices; collapse edges for removing angles < theta_min  (ours)
 //   move the vertices of angles < theta_min / 2 to raise them; collapse
 //   the needles left when every face they leave is good                   (ours)
+//   split the caps left, smooth, rescue again; keep only if fewer are bad  (ours)
 #include "remesh/PatchRemesher.hpp"
 
 namespace remesh6d {
@@ -29,6 +30,7 @@ void PatchRemesher::optimizing() {
   smoothAllVertices();
   collapseSmallAngles();
   rescueBadTriangles();
+  splitBadCaps();
 }
 
 // An edge is too short below L / 2; a collapse must not make an edge longer than

@@ -77,6 +77,9 @@ class PatchRemesher {
   // After OPTIMIZING: max-min moves of the vertices of bad triangles
   // (BadTriangleRescue.cpp).
   void rescueBadTriangles();
+  void splitBadCaps();
+  // Triangles below theta_min / 2 and inverted faces of the patch.
+  std::pair<long, long> countBadFaces();
   bool raiseSmallestAngle(Index v);
   bool collapseNeedle(Index f);
   double worstCosineAround(Index v, const Vec3& x, const Vec3& n) const;
@@ -141,6 +144,9 @@ class PatchRemesher {
     dirty_[v] = 1;
   }
   std::vector<double> size_;  // per vertex slot; empty: L everywhere
+  // splitBadCaps' state before a round, to go back to (kept to reuse their memory).
+  TriMesh capSavedMesh_;
+  std::vector<double> capSavedCos_, capSavedSize_;
   RemeshStats stats_;
 };
 

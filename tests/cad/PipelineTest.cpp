@@ -449,31 +449,71 @@ TEST_CASE("pipeline: the fold retry guards its splits only where the triangles c
   CHECK(farthest < 0.1);
 }
 
-TEST_CASE("pipeline: a patch below the quality asked says where its bad triangles are") {
-  // t20_data's faces 2 and 10-14 meet an arc at a 3-degree corner and run
-  // nearly tangent to it: at the default options each has 2 triangles in such
-  // corners and 8 with their three corners on the two curves, none inside
-  // (measured). capot's surface 17 has them inside, around one point.
-  const fs::path dir = test::scratchDir("bad_triangles");
-  GmshSession session(0);
+namespace {
+
+// remeshCadFile at the default --target-triangles on two threads, into dir.
+CadRemeshSummary remeshAtDefault(const char* model, const fs::path& dir) {
   CadRemeshOptions o;
   o.targetTriangles = 20000;
   o.threads = 2;
-  const CadRemeshSummary t20 = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/t20_data.step",
-                                             (dir / "t20.msh").string(), o);
-  REQUIRE(!t20.degraded.empty());
-  for (const CadPatchSummary& p : t20.patches) {
-    if (p.qualityReached) continue;
-    CAPTURE(p.tag);
-    CHECK(p.bad.atSharpCorners >= 1);
-    CHECK(p.bad.onCurves >= 1);
-    CHECK(p.bad.inside == 0);
+  return remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/" + model,
+                       (dir / (std::string(model) + ".msh")).string(), o);
+}
+
+// The summary of surface `tag` (null when the run has no such patch).
+const CadPatchSummary* patchOf(const CadRemeshSummary& s, int tag) {
+  const auto p = std::find_if(s.patches.begin(), s.patches.end(),
+                              [&](const CadPatchSummary& q) { return q.tag == tag; });
+  return p == s.patches.end() ? nullptr : &*p;
+}
+
+}  // namespace
+
+TEST_CASE("pipeline: narrow CAD corners give their first curve nodes up (t20_data)") {
+  // t20_data's faces 2 and 10-14 are curved triangles whose arc meets the two
+  // other curves at cusps. Until session 14 each had, besides the 2 triangles
+  // alone in those corners, 8 needles across the strip beside them with their
+  // three corners on the two curves (85% good, below the quality asked); the
+  // curve nodes next to the cusps taken off, the corners' own triangles span
+  // the strip (measured).
+  const fs::path dir = test::scratchDir("narrow_corners");
+  GmshSession session(0);
+  const CadRemeshSummary t20 = remeshAtDefault("t20_data.step", dir);
+  CHECK(t20.degraded.empty());
+  CHECK(t20.cornerWidening.splits > 0);
+  CHECK(t20.cornerWidening.rounds >= 1);
+  for (const int tag : {2, 10, 11, 12, 13, 14}) {
+    CAPTURE(tag);
+    const CadPatchSummary* p = patchOf(t20, tag);
+    REQUIRE(p);
+    CHECK(p->qualityReached);
+    CHECK(p->bad.atSharpCorners == 2);
+    CHECK(p->bad.onCurves + p->bad.inside == 0);
   }
-  const CadRemeshSummary capot = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/capot.brep",
-                                               (dir / "capot.msh").string(), o);
-  const auto surface17 = std::find_if(capot.patches.begin(), capot.patches.end(),
-                                      [](const CadPatchSummary& p) { return p.tag == 17; });
-  REQUIRE(surface17 != capot.patches.end());
+}
+
+TEST_CASE("pipeline: a patch below the quality asked says where its bad triangles are") {
+  // crankarm's faces 11, 12, 19 and 24 are strips that narrow to a corner of
+  // a few degrees (face 11: a plane strip 0.45 wide whose line meets its
+  // B-spline at under 2 degrees, 16 further on): at the default
+  // options each has 1 triangle in that corner and 2 to 5 with their three
+  // corners on the curves, none inside (measured, session 14). capot's
+  // surface 17 has them inside, around one point.
+  const fs::path dir = test::scratchDir("bad_triangles");
+  GmshSession session(0);
+  const CadRemeshSummary crankarm = remeshAtDefault("crankarm.brep", dir);
+  for (const int tag : {11, 12, 19, 24}) {
+    CAPTURE(tag);
+    const CadPatchSummary* p = patchOf(crankarm, tag);
+    REQUIRE(p);
+    CHECK(!p->qualityReached);
+    CHECK(p->bad.atSharpCorners >= 1);
+    CHECK(p->bad.onCurves >= 1);
+    CHECK(p->bad.inside == 0);
+  }
+  const CadRemeshSummary capot = remeshAtDefault("capot.brep", dir);
+  const CadPatchSummary* surface17 = patchOf(capot, 17);
+  REQUIRE(surface17);
   CHECK(!surface17->qualityReached);
   CHECK(surface17->bad.inside > surface17->bad.atSharpCorners + surface17->bad.onCurves);
 
@@ -482,13 +522,11 @@ TEST_CASE("pipeline: a patch below the quality asked says where its bad triangle
   // CAD corner whose curves leave the point at less than 15 degrees (6D, from
   // their tangents), which no sampling of the curves avoids. They were reported
   // below the quality asked (80% of 5 triangles) until session 12.
-  const CadRemeshSummary hammer = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/hammer.iges",
-                                                (dir / "hammer.msh").string(), o);
+  const CadRemeshSummary hammer = remeshAtDefault("hammer.iges", dir);
   for (const int tag : {11, 17}) {
     CAPTURE(tag);
-    const auto p = std::find_if(hammer.patches.begin(), hammer.patches.end(),
-                                [&](const CadPatchSummary& q) { return q.tag == tag; });
-    REQUIRE(p != hammer.patches.end());
+    const CadPatchSummary* p = patchOf(hammer, tag);
+    REQUIRE(p);
     CHECK(p->quality.minAngleDeg < 15.0);
     CHECK(p->bad.atSharpCorners == 1);
     CHECK(p->bad.onCurves + p->bad.inside == 0);
