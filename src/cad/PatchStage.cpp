@@ -120,6 +120,14 @@ struct RetryOutcome {
   }
 };
 
+// l[i]: the squared 6D side of face f from its vertex i to vertex i + 1.
+void squaredSides(const TriMesh& mesh, const Metric6D& metric, TriMesh::Index f, double l[3]) {
+  const auto t = mesh.faceVertices(f);
+  for (int i = 0; i < 3; ++i)
+    l[i] = metric.squaredLength(mesh.position(t[i]), mesh.normal(t[i]),
+                                mesh.position(t[(i + 1) % 3]), mesh.normal(t[(i + 1) % 3]));
+}
+
 }  // namespace
 
 PatchJob::PatchJob(const CadPatch& patch, const CadModelData& model)
@@ -354,9 +362,7 @@ PatchJob::BadKind PatchJob::badKind(TriMesh::Index f, const Metric6D& metric, do
                                     int* corner) const {
   const auto t = mesh_.faceVertices(f);
   double l[3];  // l[i]: squared 6D side from t[i] to t[i + 1], opposite t[i + 2]
-  for (int i = 0; i < 3; ++i)
-    l[i] = metric.squaredLength(mesh_.position(t[i]), mesh_.normal(t[i]),
-                                mesh_.position(t[(i + 1) % 3]), mesh_.normal(t[(i + 1) % 3]));
+  squaredSides(mesh_, metric, f, l);
   if (Metric6D::minAngleCosineFromSquares(l[0], l[1], l[2]) <= badCos) return BadKind::kGood;
   // The smallest angle is at the corner opposite the shortest side; forced
   // when that corner is a CAD point between two curve edges of the patch.
@@ -374,7 +380,7 @@ PatchJob::BadKind PatchJob::badKind(TriMesh::Index f, const Metric6D& metric, do
 
 BadTriangles PatchJob::badTriangles(const RemeshOptions& options) const {
   const Metric6D metric(options.normalWeight());
-  const double badCos = std::cos(0.5 * options.minAngleDeg * kDegree);
+  const double badCos = options.badAngleCosine();
   BadTriangles bad;
   for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f) {
     if (!mesh_.faceAlive(f)) continue;
@@ -462,18 +468,14 @@ std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& opti
           if (!fresh) it->second = std::min(it->second, len);
         }
     }
-  const double badCos = std::cos(0.5 * options.minAngleDeg * kDegree);
+  const double badCos = options.badAngleCosine();
   const double shortest = std::max(options.minEdgeLength, 1e-9 * options.targetLength);
   std::vector<CurveEdgeSplit> out;
   for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f) {
     if (!mesh_.faceAlive(f)) continue;
     const auto t = mesh_.faceVertices(f);
     double l[3];
-    for (int i = 0; i < 3; ++i) {
-      const TriMesh::Index a = t[i], b = t[(i + 1) % 3];
-      l[i] = metric.squaredLength(mesh_.position(a), mesh_.normal(a), mesh_.position(b),
-                                  mesh_.normal(b));
-    }
+    squaredSides(mesh_, metric, f, l);
     if (Metric6D::minAngleCosineFromSquares(l[0], l[1], l[2]) <= badCos) continue;
     for (int i = 0; i < 3; ++i) {
       const double side = std::sqrt(l[i]);
@@ -504,7 +506,7 @@ std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& opti
 
 std::vector<CurveNodeDrop> PatchJob::narrowCornerNodes(const RemeshOptions& options) const {
   const Metric6D metric(options.normalWeight());
-  const double badCos = std::cos(0.5 * options.minAngleDeg * kDegree);
+  const double badCos = options.badAngleCosine();
   // The triangles at narrow CAD corners, and the nodes of the other bad
   // triangles whose corners are all curve nodes: where the strip between the
   // corner's two curves goes on narrower than its curve edges are long.

@@ -178,9 +178,7 @@ void PatchRemesher::splitBadCaps() {
     for (Index f = 0; f < slots; ++f) {
       if (!mesh_.faceAlive(f)) continue;
       double angles[3];
-      const auto t = mesh_.faceVertices(f);
-      metric_.angles(mesh_.position(t[0]), mesh_.normal(t[0]), mesh_.position(t[1]),
-                     mesh_.normal(t[1]), mesh_.position(t[2]), mesh_.normal(t[2]), angles);
+      faceAngles(f, angles);
       const int largest = static_cast<int>(std::max_element(angles, angles + 3) - angles);
       if (angles[largest] < maxAngle_ || *std::min_element(angles, angles + 3) >= 0.5 * minAngle_)
         continue;

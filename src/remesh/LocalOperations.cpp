@@ -50,7 +50,7 @@ PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const Remesh
       longLength_(1.5 * options.targetLength),
       shortLength_(0.5 * options.targetLength),
       minAngle_(options.minAngleDeg * kDegree),
-      cosHalfMinAngle_(std::cos(0.5 * options.minAngleDeg * kDegree)),
+      cosHalfMinAngle_(options.badAngleCosine()),
       maxAngle_((180.0 - 2.0 * options.minAngleDeg) * kDegree) {}
 
 bool PatchRemesher::guardsSplitAt(const Vec3& x) const {

@@ -53,9 +53,7 @@ void PatchRemesher::collapseSmallAngles() {
   for (Index f = 0; f < mesh_.faceSlots(); ++f) {
     if (!mesh_.faceAlive(f)) continue;
     double angles[3];
-    const auto t = mesh_.faceVertices(f);
-    metric_.angles(mesh_.position(t[0]), mesh_.normal(t[0]), mesh_.position(t[1]),
-                   mesh_.normal(t[1]), mesh_.position(t[2]), mesh_.normal(t[2]), angles);
+    faceAngles(f, angles);
     int smallest = 0;
     for (int i = 1; i < 3; ++i)
       if (angles[i] < angles[smallest]) smallest = i;
@@ -69,9 +67,7 @@ void PatchRemesher::splitLargeAngles() {
   for (Index f = 0; f < slots; ++f) {
     if (!mesh_.faceAlive(f)) continue;
     double angles[3];
-    const auto t = mesh_.faceVertices(f);
-    metric_.angles(mesh_.position(t[0]), mesh_.normal(t[0]), mesh_.position(t[1]),
-                   mesh_.normal(t[1]), mesh_.position(t[2]), mesh_.normal(t[2]), angles);
+    faceAngles(f, angles);
     int largest = 0;
     for (int i = 1; i < 3; ++i)
       if (angles[i] > angles[largest]) largest = i;

@@ -92,6 +92,12 @@ class PatchRemesher {
     return size_.empty() ? options_.targetLength : 0.5 * (size_[a] + size_[b]);
   }
 
+  // The three 6D angles of face f (radians), at its vertices in order.
+  void faceAngles(Index f, double angles[3]) const {
+    const auto t = mesh_.faceVertices(f);
+    metric_.angles(mesh_.position(t[0]), mesh_.normal(t[0]), mesh_.position(t[1]),
+                   mesh_.normal(t[1]), mesh_.position(t[2]), mesh_.normal(t[2]), angles);
+  }
   void pushEdge(Index a, Index b) { stack_.emplace_back(a, b); }
   void pushLinkEdges(Index v);
   // The free edges of v's faces whose three corners are all locked (curve

@@ -1,6 +1,7 @@
 // The parameters of the method (Sections 4.1-4.5), in one place.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "geometry/Vec.hpp"
@@ -37,6 +38,9 @@ struct RemeshOptions {
   int flipBudgetPerEdge = 8;
 
   double normalWeight() const { return scale * anisotropy; }  // h * s
+  // cos(theta_min / 2): a triangle whose smallest 6D angle is below theta_min / 2
+  // is bad (the quality asked counts them).
+  double badAngleCosine() const { return std::cos(0.5 * minAngleDeg * kDegree); }
   // The smallest local target of the curve stage: L / 8 (as Gmsh's
   // Mesh.MeshSizeMin), never below hmin. Features narrower than that are
   // modelling details; following them costs triangles by the hundred thousand
