@@ -183,9 +183,16 @@ CornerRepairCounts widenNarrowCorners(
   CornerRepairCounts counts;
   RepairKind<CurveNodeDrop> corners;
   corners.fewerBad = true;
+  // Only on patches below the quality asked, as the needle splits: a patch that
+  // reaches it keeps its curves.
   corners.find = [&](std::size_t i) {
-    return gmshCall("surface " + std::to_string(jobs[i]->patch().tag),
-                    [&] { return jobs[i]->narrowCornerNodes(options); });
+    return gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] {
+      const BadTriangles bad = jobs[i]->badTriangles(options);
+      const auto angles = faceMinAngles(jobs[i]->mesh(), options.normalWeight());
+      if (qualityReached(QualitySummary{}, angles, options.minAngleDeg, bad.atSharpCorners))
+        return std::vector<CurveNodeDrop>{};
+      return jobs[i]->narrowCornerNodes(options);
+    });
   };
   corners.apply = [](const CurveNodeDrop& d, CurveTargets& t) {
     const auto curve = t.find(d.curve);

@@ -36,8 +36,9 @@ CornerRepairCounts repairCornerNeedles(
     const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
     std::vector<long>& kept, const std::function<void(const std::vector<std::size_t>&)>& rerun);
 
-// At narrow CAD corners (cusps, wedges; PatchJob::narrowCornerNodes), on
-// every patch, takes the first curve node off both curves, so that the
+// At narrow CAD corners (cusps, wedges; PatchJob::narrowCornerNodes) of the
+// patches below the quality asked, takes the first curve node off both curves
+// (within the curve stage's 1.5 L), so that the
 // excused corner triangle spans the needles beside it, and remeshes the
 // patches along them again. A round is kept only when those patches have, in
 // all, fewer triangles below theta_min / 2 outside narrow corners, none of

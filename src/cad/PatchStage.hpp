@@ -69,8 +69,11 @@ class PatchJob {
   // every triangle across it is a needle with its three corners on the curves.
   // Only the corner's own triangle is excused, so the corner's first curve
   // nodes are the ones to drop: that triangle then spans more of the strip
-  // (NarrowCornerRepair). The first nodes of both curves at each narrow corner
-  // whose triangle touches another such needle.
+  // (widenNarrowCorners). The first nodes of both curves at each narrow corner
+  // whose triangle touches another such needle, each only when the curve edge
+  // left without it is no longer than 1.5 L (6D), the curve stage's own bound:
+  // at a cusp the strip can stay narrow farther than that, and the needles
+  // there are the price of the accuracy asked (t20_data).
   std::vector<CurveNodeDrop> narrowCornerNodes(const RemeshOptions& options) const;
 
   // Cosine of the 6D angle at the CAD point `point` between the curves of the

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "CadTestUtil.hpp"
 #include "cad/CadLoader.hpp"
@@ -469,47 +470,48 @@ const CadPatchSummary* patchOf(const CadRemeshSummary& s, int tag) {
 
 }  // namespace
 
-TEST_CASE("pipeline: narrow CAD corners give their first curve nodes up (t20_data)") {
-  // t20_data's faces 2 and 10-14 are curved triangles whose arc meets the two
-  // other curves at cusps. Until session 14 each had, besides the 2 triangles
-  // alone in those corners, 8 needles across the strip beside them with their
-  // three corners on the two curves (85% good, below the quality asked); the
-  // curve nodes next to the cusps taken off, the corners' own triangles span
-  // the strip (measured).
+TEST_CASE("pipeline: narrow CAD corners give up their first curve nodes, within the size rule") {
+  // crankarm's faces 11 and 19 are strips that narrow to a corner of a few
+  // degrees (face 11: a plane strip 0.45 wide whose line meets its B-spline at
+  // under 2 degrees, 16 further on). Without the narrow-corner rounds they had
+  // 6 and 4 needles across the strip with their three corners on the curves
+  // (measured, session 14); with the corner's first curve nodes taken off,
+  // 2 and 1.
   const fs::path dir = test::scratchDir("narrow_corners");
   GmshSession session(0);
-  const CadRemeshSummary t20 = remeshAtDefault("t20_data.step", dir);
-  CHECK(t20.degraded.empty());
-  CHECK(t20.cornerWidening.splits > 0);
-  CHECK(t20.cornerWidening.rounds >= 1);
-  for (const int tag : {2, 10, 11, 12, 13, 14}) {
-    CAPTURE(tag);
-    const CadPatchSummary* p = patchOf(t20, tag);
-    REQUIRE(p);
-    CHECK(p->qualityReached);
-    CHECK(p->bad.atSharpCorners == 2);
-    CHECK(p->bad.onCurves + p->bad.inside == 0);
-  }
-}
-
-TEST_CASE("pipeline: a patch below the quality asked says where its bad triangles are") {
-  // crankarm's faces 11, 12, 19 and 24 are strips that narrow to a corner of
-  // a few degrees (face 11: a plane strip 0.45 wide whose line meets its
-  // B-spline at under 2 degrees, 16 further on): at the default
-  // options each has 1 triangle in that corner and 2 to 5 with their three
-  // corners on the curves, none inside (measured, session 14). capot's
-  // surface 17 has them inside, around one point.
-  const fs::path dir = test::scratchDir("bad_triangles");
-  GmshSession session(0);
   const CadRemeshSummary crankarm = remeshAtDefault("crankarm.brep", dir);
-  for (const int tag : {11, 12, 19, 24}) {
+  CHECK(crankarm.cornerWidening.splits > 0);
+  CHECK(crankarm.cornerWidening.rounds >= 1);
+  for (const auto& [tag, needles] : {std::pair{11, 2L}, std::pair{19, 1L}}) {
     CAPTURE(tag);
     const CadPatchSummary* p = patchOf(crankarm, tag);
     REQUIRE(p);
-    CHECK(!p->qualityReached);
-    CHECK(p->bad.atSharpCorners >= 1);
-    CHECK(p->bad.onCurves >= 1);
+    CHECK(p->bad.atSharpCorners == 1);
+    CHECK(p->bad.onCurves <= needles);
     CHECK(p->bad.inside == 0);
+  }
+  // t20_data's cusps: a node off would leave a curve edge longer (6D) than the
+  // curve stage's 1.5 L, and its Hausdorff distance rose 3.3 times when that
+  // was allowed. So nothing is taken off, and its faces stay below (next test).
+  const CadRemeshSummary t20 = remeshAtDefault("t20_data.step", dir);
+  CHECK(t20.cornerWidening.splits == 0);
+}
+
+TEST_CASE("pipeline: a patch below the quality asked says where its bad triangles are") {
+  // t20_data's faces 2 and 10-14 meet an arc at a 3-degree corner and run
+  // nearly tangent to it: at the default options each has 2 triangles in such
+  // corners and 8 with their three corners on the two curves, none inside
+  // (measured). capot's surface 17 has them inside, around one point.
+  const fs::path dir = test::scratchDir("bad_triangles");
+  GmshSession session(0);
+  const CadRemeshSummary t20 = remeshAtDefault("t20_data.step", dir);
+  REQUIRE(!t20.degraded.empty());
+  for (const CadPatchSummary& p : t20.patches) {
+    if (p.qualityReached) continue;
+    CAPTURE(p.tag);
+    CHECK(p.bad.atSharpCorners >= 1);
+    CHECK(p.bad.onCurves >= 1);
+    CHECK(p.bad.inside == 0);
   }
   const CadRemeshSummary capot = remeshAtDefault("capot.brep", dir);
   const CadPatchSummary* surface17 = patchOf(capot, 17);
