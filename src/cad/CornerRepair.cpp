@@ -16,11 +16,15 @@ namespace remesh6d {
 
 namespace {
 
-// What a round must not add to a patch: inverted triangles, crossing pairs.
-struct Folds {
+// What a round must not add to a patch: inverted triangles, crossing pairs
+// (folds); and, for RepairKind::fewerBad, its triangles below theta_min / 2 not
+// at a narrow CAD corner.
+struct PatchMeasure {
   long inverted = -1, crossings = -1;  // -1: not measured yet
-  long bad = 0;  // triangles below theta_min / 2 not at a narrow CAD corner (RepairKind::fewerBad)
-  bool worseThan(const Folds& o) const { return inverted > o.inverted || crossings > o.crossings; }
+  long bad = 0;
+  bool foldsMore(const PatchMeasure& o) const {
+    return inverted > o.inverted || crossings > o.crossings;
+  }
 };
 
 // What one kind of repair does in a round: `find` runs per patch (in
@@ -42,7 +46,7 @@ void runRounds(const RepairKind<Edit>& kind, std::vector<std::unique_ptr<PatchJo
                const std::function<void(const std::vector<std::size_t>&)>& rerun,
                CornerRepairCounts& counts) {
   const auto measure = [&](std::size_t i) {
-    Folds f;
+    PatchMeasure f;
     f.inverted = gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] {
       if (kind.fewerBad) {
         const BadTriangles b = jobs[i]->badTriangles(options);  // queries the CAD curves
@@ -56,9 +60,8 @@ void runRounds(const RepairKind<Edit>& kind, std::vector<std::unique_ptr<PatchJo
     return f;
   };
   std::set<int> frozen;
-  std::vector<Folds> foldsOf(jobs.size());
-  int rounds = 0, undone = 0;
-  while (rounds < kCornerRepairRounds && undone < kCornerRepairRounds) {
+  std::vector<PatchMeasure> measured(jobs.size());  // each patch as its last kept round left it
+  while (counts.rounds < kCornerRepairRounds && counts.undone < kCornerRepairRounds) {
     std::vector<std::vector<Edit>> found(jobs.size());
     parallelFor(jobs.size(), threads, [&](std::size_t i) { found[i] = kind.find(i); });
     const CurveTargets before = targets;
@@ -78,8 +81,8 @@ void runRounds(const RepairKind<Edit>& kind, std::vector<std::unique_ptr<PatchJo
     std::vector<PatchJob::Saved> saved(rerunPatches.size());
     parallelFor(rerunPatches.size(), threads, [&](std::size_t w) {
       saved[w] = jobs[rerunPatches[w]]->save();
-      if (foldsOf[rerunPatches[w]].inverted < 0)
-        foldsOf[rerunPatches[w]] = measure(rerunPatches[w]);
+      if (measured[rerunPatches[w]].inverted < 0)
+        measured[rerunPatches[w]] = measure(rerunPatches[w]);
     });
     const std::vector<RemeshStats> statsBefore = stats;
     const std::vector<long> keptBefore = kept;
@@ -87,14 +90,14 @@ void runRounds(const RepairKind<Edit>& kind, std::vector<std::unique_ptr<PatchJo
     // changes a curve no one edited (its other patch would not follow: a crack),
     // or when it throws; the curves of the patches involved are edited no more.
     std::vector<char> bad(rerunPatches.size(), 0);
-    std::vector<Folds> after(rerunPatches.size());
+    std::vector<PatchMeasure> after(rerunPatches.size());
     bool failed = false;
     try {
       rerun(rerunPatches);
       parallelFor(rerunPatches.size(), threads, [&](std::size_t w) {
         const std::size_t i = rerunPatches[w];
         after[w] = measure(i);
-        bad[w] = after[w].worseThan(foldsOf[i]) || !jobs[i]->conformsTo(targets, edited);
+        bad[w] = after[w].foldsMore(measured[i]) || !jobs[i]->conformsTo(targets, edited);
       });
       const auto same = [](const std::vector<CurveNode>& a, const std::vector<CurveNode>& b) {
         return std::equal(a.begin(), a.end(), b.begin(), b.end(),
@@ -105,9 +108,9 @@ void runRounds(const RepairKind<Edit>& kind, std::vector<std::unique_ptr<PatchJo
       if (kind.fewerBad) {
         long badBefore = 0, badAfter = 0;
         for (std::size_t w = 0; w < rerunPatches.size(); ++w) {
-          badBefore += foldsOf[rerunPatches[w]].bad;
+          badBefore += measured[rerunPatches[w]].bad;
           badAfter += after[w].bad;
-          if (after[w].bad > foldsOf[rerunPatches[w]].bad) bad[w] = 1;
+          if (after[w].bad > measured[rerunPatches[w]].bad) bad[w] = 1;
         }
         if (badAfter >= badBefore) failed = true;
       }
@@ -115,14 +118,12 @@ void runRounds(const RepairKind<Edit>& kind, std::vector<std::unique_ptr<PatchJo
       failed = true;
     }
     if (!failed && std::none_of(bad.begin(), bad.end(), [](char b) { return b != 0; })) {
-      for (std::size_t w = 0; w < rerunPatches.size(); ++w) foldsOf[rerunPatches[w]] = after[w];
+      for (std::size_t w = 0; w < rerunPatches.size(); ++w) measured[rerunPatches[w]] = after[w];
       counts.splits += edits;
       ++counts.rounds;
-      ++rounds;
       continue;
     }
     ++counts.undone;
-    ++undone;
     for (std::size_t w = 0; w < rerunPatches.size(); ++w) {
       if (bad[w] || failed)
         for (const int c : jobs[rerunPatches[w]]->patch().curves) frozen.insert(c);
