@@ -520,7 +520,6 @@ std::vector<CurveNodeDrop> PatchJob::narrowCornerNodes(const RemeshOptions& opti
     if (kind != BadKind::kOnCurves) continue;
     for (const TriMesh::Index v : mesh_.faceVertices(f)) inStrip.insert(v);
   }
-  // The chain whose first (or last) edge is point-v, when v is not its other end.
   // The chain whose first (or last) edge is point-v, when v is not its other
   // end and the edge left without v is no longer (6D, this patch's normals)
   // than the curve stage lets an edge be: the deviation from the surface stays
