@@ -269,13 +269,13 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
          fixed(summary.minAngleDeg, 1) + " / " + fixed(summary.meanMinAngleDeg, 1) + " deg, " +
          std::to_string(summary.degraded.size()) + " below the quality asked (" +
          fixed(summary.patchSeconds) + " s on " + std::to_string(threads) + " threads)" +
-         (repair.splits + repair.undone > 0
-              ? "; corner repair: " + std::to_string(repair.splits) + " curve edges split in " +
+         (repair.edits + repair.undone > 0
+              ? "; corner repair: " + std::to_string(repair.edits) + " curve edges split in " +
                     std::to_string(repair.rounds) + " rounds, " + std::to_string(repair.undone) +
                     " undone"
               : "") +
-         (widened.splits + widened.undone > 0
-              ? "; narrow corners: " + std::to_string(widened.splits) +
+         (widened.edits + widened.undone > 0
+              ? "; narrow corners: " + std::to_string(widened.edits) +
                     " curve nodes taken off in " + std::to_string(widened.rounds) + " rounds, " +
                     std::to_string(widened.undone) + " undone"
               : ""));

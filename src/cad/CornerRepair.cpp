@@ -119,7 +119,7 @@ void runRounds(const RepairKind<Edit>& kind, std::vector<std::unique_ptr<PatchJo
     }
     if (!failed && std::none_of(bad.begin(), bad.end(), [](char b) { return b != 0; })) {
       for (std::size_t w = 0; w < rerunPatches.size(); ++w) measured[rerunPatches[w]] = after[w];
-      counts.splits += edits;
+      counts.edits += edits;
       ++counts.rounds;
       continue;
     }
@@ -185,15 +185,10 @@ CornerRepairCounts widenNarrowCorners(
   RepairKind<CurveNodeDrop> corners;
   corners.fewerBad = true;
   // Only on patches below the quality asked, as the needle splits: a patch that
-  // reaches it keeps its curves.
+  // reaches it keeps its curves (narrowCornerNodes finds none there).
   corners.find = [&](std::size_t i) {
-    return gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] {
-      const BadTriangles bad = jobs[i]->badTriangles(options);
-      const auto angles = faceMinAngles(jobs[i]->mesh(), options.normalWeight());
-      if (qualityReached(QualitySummary{}, angles, options.minAngleDeg, bad.atSharpCorners))
-        return std::vector<CurveNodeDrop>{};
-      return jobs[i]->narrowCornerNodes(options);
-    });
+    return gmshCall("surface " + std::to_string(jobs[i]->patch().tag),
+                    [&] { return jobs[i]->narrowCornerNodes(options); });
   };
   corners.apply = [](const CurveNodeDrop& d, CurveTargets& t) {
     const auto curve = t.find(d.curve);

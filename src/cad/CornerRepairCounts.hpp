@@ -4,9 +4,9 @@
 namespace remesh6d {
 
 struct CornerRepairCounts {
-  long splits = 0;  // curve edges split, in the rounds kept
-  int rounds = 0;   // rounds kept
-  int undone = 0;   // rounds undone
+  long edits = 0;  // curve edges split, or curve nodes taken off, in the rounds kept
+  int rounds = 0;  // rounds kept
+  int undone = 0;  // rounds undone
 };
 
 }  // namespace remesh6d

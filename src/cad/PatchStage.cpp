@@ -507,19 +507,30 @@ std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& opti
 std::vector<CurveNodeDrop> PatchJob::narrowCornerNodes(const RemeshOptions& options) const {
   const Metric6D metric(options.normalWeight());
   const double badCos = options.badAngleCosine();
-  // The triangles at narrow CAD corners, and the nodes of the other bad
-  // triangles whose corners are all curve nodes: where the strip between the
-  // corner's two curves goes on narrower than its curve edges are long.
+  // One pass: the patch's verdict (its angles as faceMinAngles measures them,
+  // the forced corners set aside), the triangles at narrow CAD corners, and the
+  // nodes of the other bad triangles whose corners are all curve nodes: where
+  // the strip between the corner's two curves goes on narrower than its curve
+  // edges are long.
   std::vector<std::pair<TriMesh::Index, int>> corners;
   std::unordered_set<TriMesh::Index> inStrip;
+  long good = 0, total = 0;
   for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f) {
     if (!mesh_.faceAlive(f)) continue;
+    const auto t = mesh_.faceVertices(f);
+    const double angle =
+        metric.minAngle(mesh_.position(t[0]), mesh_.normal(t[0]), mesh_.position(t[1]),
+                        mesh_.normal(t[1]), mesh_.position(t[2]), mesh_.normal(t[2])) /
+        kDegree;
+    ++total;
+    if (angle >= 0.5 * options.minAngleDeg) ++good;
     int corner = 0;
     const BadKind kind = badKind(f, metric, badCos, &corner);
     if (kind == BadKind::kAtSharpCorner) corners.emplace_back(f, corner);
     if (kind != BadKind::kOnCurves) continue;
-    for (const TriMesh::Index v : mesh_.faceVertices(f)) inStrip.insert(v);
+    for (const TriMesh::Index v : t) inStrip.insert(v);
   }
+  if (anglesReached(good, total, static_cast<long>(corners.size()))) return {};
   // The chain whose first (or last) edge is point-v, when v is not its other
   // end and the edge left without v is no longer (6D, this patch's normals)
   // than the curve stage lets an edge be: the deviation from the surface stays

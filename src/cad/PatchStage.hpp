@@ -73,7 +73,8 @@ class PatchJob {
   // whose triangle touches another such needle, each only when the curve edge
   // left without it is no longer than 1.5 L (6D), the curve stage's own bound:
   // at a cusp the strip can stay narrow farther than that, and the needles
-  // there are the price of the accuracy asked (t20_data).
+  // there are the price of the accuracy asked (t20_data). None on a patch that
+  // reaches the quality asked.
   std::vector<CurveNodeDrop> narrowCornerNodes(const RemeshOptions& options) const;
 
   // Cosine of the 6D angle at the CAD point `point` between the curves of the

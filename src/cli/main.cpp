@@ -119,10 +119,10 @@ int runCad(const CommandLine& cl) {
   s.initialTriangles = r.initialTriangles;
   s.stats = r.stats;
   s.cad = true;
-  s.cornerSplits = r.cornerRepair.splits;
+  s.cornerSplits = r.cornerRepair.edits;
   s.cornerRounds = r.cornerRepair.rounds;
   s.cornerUndone = r.cornerRepair.undone;
-  s.widenedNodes = r.cornerWidening.splits;
+  s.widenedNodes = r.cornerWidening.edits;
   s.widenRounds = r.cornerWidening.rounds;
   s.widenUndone = r.cornerWidening.undone;
   s.lengthPercentiles = false;

@@ -172,6 +172,7 @@ void PatchRemesher::splitBadCaps() {
     capSavedMesh_ = mesh_;
     capSavedCos_ = faceNormalCos_;
     capSavedSize_ = size_;
+    capSavedDirty_ = dirty_;
     const RemeshStats savedStats = stats_;
     long splits = 0;
     const Index slots = mesh_.faceSlots();  // the faces the splits make wait for the next round
@@ -192,6 +193,7 @@ void PatchRemesher::splitBadCaps() {
     mesh_ = capSavedMesh_;
     faceNormalCos_ = capSavedCos_;
     size_ = capSavedSize_;
+    dirty_ = capSavedDirty_;
     stats_ = savedStats;
     return;
   }

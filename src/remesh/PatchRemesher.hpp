@@ -153,6 +153,7 @@ class PatchRemesher {
   // splitBadCaps' state before a round, to go back to (kept to reuse their memory).
   TriMesh capSavedMesh_;
   std::vector<double> capSavedCos_, capSavedSize_;
+  std::vector<std::uint8_t> capSavedDirty_;
   RemeshStats stats_;
 };
 

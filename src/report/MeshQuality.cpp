@@ -85,12 +85,24 @@ QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double
   return q;
 }
 
-double goodShare(const std::vector<double>& minAngles, double minAngleDeg, long forced) {
-  const long counted = static_cast<long>(minAngles.size()) - forced;
+namespace {
+
+double shareOf(long good, long total, long forced) {
+  const long counted = total - forced;
   if (counted <= 0) return 1.0;
+  return std::min(1.0, static_cast<double>(good) / static_cast<double>(counted));
+}
+
+}  // namespace
+
+double goodShare(const std::vector<double>& minAngles, double minAngleDeg, long forced) {
   const auto good = std::count_if(minAngles.begin(), minAngles.end(),
                                   [&](double a) { return a >= 0.5 * minAngleDeg; });
-  return std::min(1.0, static_cast<double>(good) / static_cast<double>(counted));
+  return shareOf(static_cast<long>(good), static_cast<long>(minAngles.size()), forced);
+}
+
+bool anglesReached(long good, long total, long forced) {
+  return shareOf(good, total, forced) >= 0.99;
 }
 
 bool qualityReached(const QualitySummary& q, const std::vector<double>& minAngles,

@@ -38,6 +38,11 @@ QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double
 // `minAngles` as returned by faceMinAngles.
 double goodShare(const std::vector<double>& minAngles, double minAngleDeg, long forced = 0);
 
+// The angles' half of the quality asked, from counts: `good` of `total`
+// triangles have a smallest 6D angle >= theta_min / 2, `forced` of the others
+// are forced (for callers that meet every triangle anyway).
+bool anglesReached(long good, long total, long forced = 0);
+
 // The quality asked of a patch (the CLI's exit status 1 when a patch misses it):
 // no inverted face, and at least 99% of the triangles not forced with a
 // smallest 6D angle >= theta_min / 2. `minAngles` as returned by faceMinAngles.

@@ -298,7 +298,7 @@ TEST_CASE("pipeline: a curve coarser than its neighbour at a CAD point is split 
   const CadRemeshSummary s = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/pump_carter.stp",
                                            (dir / "pump.msh").string(), coarse(0.05, 2));
   CHECK(s.degraded.empty());
-  CHECK(s.cornerRepair.splits >= 1);
+  CHECK(s.cornerRepair.edits >= 1);
   CHECK(s.cornerRepair.undone == 0);
   long inverted = 0;
   for (const CadPatchSummary& p : s.patches) inverted += p.quality.inverted;
@@ -480,7 +480,7 @@ TEST_CASE("pipeline: narrow CAD corners give up their first curve nodes, within 
   const fs::path dir = test::scratchDir("narrow_corners");
   GmshSession session(0);
   const CadRemeshSummary crankarm = remeshAtDefault("crankarm.brep", dir);
-  CHECK(crankarm.cornerWidening.splits > 0);
+  CHECK(crankarm.cornerWidening.edits > 0);
   CHECK(crankarm.cornerWidening.rounds >= 1);
   for (const auto& [tag, needles] : {std::pair{11, 2L}, std::pair{19, 1L}}) {
     CAPTURE(tag);
@@ -494,7 +494,7 @@ TEST_CASE("pipeline: narrow CAD corners give up their first curve nodes, within 
   // curve stage's 1.5 L, and its Hausdorff distance rose 3.3 times when that
   // was allowed. So nothing is taken off, and its faces stay below (next test).
   const CadRemeshSummary t20 = remeshAtDefault("t20_data.step", dir);
-  CHECK(t20.cornerWidening.splits == 0);
+  CHECK(t20.cornerWidening.edits == 0);
 }
 
 TEST_CASE("pipeline: a patch below the quality asked says where its bad triangles are") {
