@@ -61,12 +61,16 @@ Vec3 GmshCurve::pointAt(int tag, double t) {
 bool GmshCurve::newton(const Vec3& p, double& t) const {
   Buffers& b = buffers();
   const double span = std::max(t1_ - t0_, 1e-300);
+  // C(t): evaluated here once, then taken from the accepted trial of the line
+  // search, which has just evaluated the same t.
+  b.t[0] = t;
+  gmsh::model::getValue(1, tag_, b.t, b.x);
+  Vec3 x = vec(b.x);
   for (int it = 0; it < 40; ++it) {
     b.t[0] = t;
-    gmsh::model::getValue(1, tag_, b.t, b.x);
     gmsh::model::getDerivative(1, tag_, b.t, b.d1);
     gmsh::model::getSecondDerivative(1, tag_, b.t, b.d2);
-    const Vec3 r = vec(b.x) - p, d = vec(b.d1), dd = vec(b.d2);
+    const Vec3 r = x - p, d = vec(b.d1), dd = vec(b.d2);
     const double g = d.dot(r);
     double h = d.dot(d) + dd.dot(r);
     if (!(h > 1e-3 * d.dot(d))) h = d.dot(d);
@@ -78,9 +82,10 @@ bool GmshCurve::newton(const Vec3& p, double& t) const {
       const double next = std::min(std::max(t + step, t0_), t1_);
       b.t[0] = next;
       gmsh::model::getValue(1, tag_, b.t, b.x);
-      if ((vec(b.x) - p).squaredNorm() <= r2 * (1 + 1e-12)) {
+      if (const Vec3 trial = vec(b.x); (trial - p).squaredNorm() <= r2 * (1 + 1e-12)) {
         const bool done = std::abs(next - t) <= 1e-14 * span;
         t = next;
+        x = trial;
         improved = true;
         if (done) return true;
       }
@@ -118,7 +123,8 @@ CurvePoint GmshCurve::closestPoint(const Vec3& p, const double* hint) const {
       }
       double global = std::min(std::max(b.param[0], t0_), t1_);
       newton(p, global);
-      if ((evaluate(global).x - p).norm() < (evaluate(t).x - p).norm()) t = global;
+      // Positions suffice to choose (the tangent is only needed for the answer).
+      if ((pointAt(tag_, global) - p).norm() < (pointAt(tag_, t) - p).norm()) t = global;
     } catch (const std::string&) {
       t = start;
     }

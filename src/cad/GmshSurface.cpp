@@ -41,6 +41,13 @@ bool isSingular(const std::vector<double>& d1) {
   return !(su.cross(sv).norm() > 1e-8 * scale) || !(scale > 0);
 }
 
+struct GmshSurface::SegmentFiling {
+  std::vector<Segment> segments;  // in filing order
+  std::vector<int> cells;         // the cell of each
+  // Per cell, the index of its last filed segment (-1: none yet).
+  std::vector<int> last = std::vector<int>(kGrid * kGrid, -1);
+};
+
 GmshSurface::GmshSurface(const CadPatch& patch)
     : tag_(patch.tag),
       normalSign_(patch.normalSign),
@@ -119,6 +126,7 @@ GmshSurface::GmshSurface(const CadPatch& patch)
       uv[2 * i + 1] = w.y();
     }
   };
+  SegmentFiling filing;
   for (int curve : patch.curves) {
     gmsh::model::getParametrizationBounds(1, curve, tmin, tmax);
     for (int which = 0; which < 2; ++which) {
@@ -138,8 +146,19 @@ GmshSurface::GmshSurface(const CadPatch& patch)
         break;
       }
       for (std::size_t i = 1; 2 * i + 1 < uv.size(); ++i)
-        addSegment(Vec2(uv[2 * i - 2], uv[2 * i - 1]), Vec2(uv[2 * i], uv[2 * i + 1]));
+        addSegment(Vec2(uv[2 * i - 2], uv[2 * i - 1]), Vec2(uv[2 * i], uv[2 * i + 1]), filing);
     }
+  }
+  // Packed by a stable counting sort: a cell's segments stay in the order they
+  // were filed, the order the queries visit them in.
+  cellStart_.assign(kGrid * kGrid + 1, 0);
+  for (int c : filing.cells) ++cellStart_[c + 1];
+  for (int c = 0; c < kGrid * kGrid; ++c) cellStart_[c + 1] += cellStart_[c];
+  segments_.resize(filing.segments.size());
+  {
+    std::vector<int> next(cellStart_.begin(), cellStart_.end() - 1);
+    for (std::size_t k = 0; k < filing.segments.size(); ++k)
+      segments_[next[filing.cells[k]]++] = filing.segments[k];
   }
   if (!mapped) {
     for (int i = 0; i < kGrid * kGrid; ++i) cells_[i] = 3;
@@ -176,7 +195,7 @@ GmshSurface::GmshSurface(const CadPatch& patch)
   }
 }
 
-void GmshSurface::addSegment(const Vec2& a, const Vec2& bIn) {
+void GmshSurface::addSegment(const Vec2& a, const Vec2& bIn, SegmentFiling& filing) {
   const Vec2 b = blendParameters(a, bIn, 1.0);  // the short way across a seam
   ++segmentCount_;
   for (const Vec2& end : {a, b}) {
@@ -220,11 +239,18 @@ void GmshSurface::addSegment(const Vec2& a, const Vec2& bIn) {
           continue;
         // Both ends' neighbourhoods mostly overlap: one copy per cell is enough
         // (a copy from the first end is then the cell's last entry).
-        auto& list = segments_[j2 * kGrid + i2];
-        if (!list.empty() && list.back().id == id) continue;
-        list.push_back(Segment{a + image, b + image, id});
+        const int cell = j2 * kGrid + i2;
+        if (const int last = filing.last[cell]; last >= 0 && filing.segments[last].id == id)
+          continue;
+        filing.last[cell] = static_cast<int>(filing.segments.size());
+        filing.segments.push_back(Segment{a + image, b + image, id});
+        filing.cells.push_back(cell);
       }
   }
+}
+
+GmshSurface::CellSegments GmshSurface::segmentsIn(int cell) const {
+  return {segments_.data() + cellStart_[cell], segments_.data() + cellStart_[cell + 1]};
 }
 
 int GmshSurface::crossesTrim(const Vec2& a, const Vec2& b) const {
@@ -255,9 +281,7 @@ int GmshSurface::crossesTrim(const Vec2& a, const Vec2& b) const {
         image.y() = (j - wj) / kGrid * span.y();
       }
       if (wi < 0 || wi >= kGrid || wj < 0 || wj >= kGrid) return -1;  // past the bounds
-      const auto it = segments_.find(wj * kGrid + wi);
-      if (it == segments_.end()) continue;
-      for (const Segment& s : it->second) {
+      for (const Segment& s : segmentsIn(wj * kGrid + wi)) {
         const Vec2 p = s.a + image, q = s.b + image;
         const double d1 = orient(a, b, p), d2 = orient(a, b, q);
         const double d3 = orient(p, q, a), d4 = orient(p, q, b);
@@ -363,9 +387,7 @@ int GmshSurface::parityInside(const Vec2& uvIn) const {
       image[a] = (unwrapped - w) / kGrid * span[a];
     }
     const int cell = a == 0 ? cj * kGrid + w : w * kGrid + ci;
-    const auto it = segments_.find(cell);
-    if (it == segments_.end()) continue;
-    for (const Segment& sgm : it->second) {
+    for (const Segment& sgm : segmentsIn(cell)) {
       const Vec2 p = sgm.a + image, q = sgm.b + image;
       if ((p[o] > line) == (q[o] > line)) continue;
       const double at = p[a] + (line - p[o]) * (q[a] - p[a]) / (q[o] - p[o]);
@@ -383,12 +405,10 @@ bool GmshSurface::onTrim(const Vec2& uvIn) const {
   const Vec2 uv = wrap(uvIn);
   const int c = cellOf(uv);
   if (c < 0) return false;
-  const auto it = segments_.find(c);
-  if (it == segments_.end()) return false;
   // Roundoff of the parameters, not the sampling error of a curved trim: only
   // points the curve's own polyline passes through (straight trims) count.
   const double tol = 1e-9 * (uvMax_ - uvMin_).norm();
-  for (const Segment& s : it->second) {
+  for (const Segment& s : segmentsIn(c)) {
     const Vec2 ab = s.b - s.a;
     const double len2 = ab.squaredNorm();
     const double w = len2 > 0 ? std::clamp((uv - s.a).dot(ab) / len2, 0.0, 1.0) : 0.0;

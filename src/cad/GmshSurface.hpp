@@ -4,7 +4,6 @@
 
 #include <atomic>
 #include <memory>
-#include <unordered_map>
 #include <vector>
 
 #include "cad/CadModelData.hpp"
@@ -69,7 +68,18 @@ class GmshSurface : public Surface {
   int parityInside(const Vec2& uv) const;
   // uv lies on a sampled trim segment, up to roundoff.
   bool onTrim(const Vec2& uv) const;
-  void addSegment(const Vec2& a, const Vec2& b);
+  struct Segment;
+  // The segments filed while the constructor samples the trim curves, before
+  // they are packed by cell.
+  struct SegmentFiling;
+  void addSegment(const Vec2& a, const Vec2& b, SegmentFiling& filing);
+  // The segments filed under a cell, in the order they were filed.
+  struct CellSegments {
+    const Segment *first, *last;
+    const Segment* begin() const { return first; }
+    const Segment* end() const { return last; }
+  };
+  CellSegments segmentsIn(int cell) const;
 
   int tag_;
   int normalSign_;
@@ -99,7 +109,10 @@ class GmshSurface : public Surface {
   // surface; past it the face's parameter box decides.
   static constexpr long kInsideBudget = 2000;
   mutable std::atomic<long> insideLeft_{kInsideBudget};
-  std::unordered_map<int, std::vector<Segment>> segments_;
+  // Packed by cell (cell c's are segments_[cellStart_[c], cellStart_[c + 1])):
+  // each of the few cells a trim query reads costs an index, not a hash lookup.
+  std::vector<Segment> segments_;
+  std::vector<int> cellStart_;
   std::unique_ptr<Counters> counters_;
 };
 

@@ -45,7 +45,6 @@ PatchClearance::PatchClearance(const CadPatch& patch, const CadModelData& model,
     line.tag = c.tag;
     line.begin = c.beginPoint;
     line.end = c.endPoint;
-    const GmshCurve curve(c);
     const double t0 = c.t.front(), t1 = c.t.back();
     std::size_t k = 0;
     const int samples =
@@ -60,7 +59,7 @@ PatchClearance::PatchClearance(const CadPatch& patch, const CadModelData& model,
       // tens of degrees between the few initial nodes of a small hole's rim
       // (a hexagon), and a 45-degree chamfer of block.stp, 0.71 wide in 6D,
       // had clearances of up to 3.5: edges 4.5 long along it, all needles.
-      const Vec3 x = curve.evaluate(t).x;
+      const Vec3 x = GmshCurve::pointAt(c.tag, t);
       const Vec2 hint = surface.blendParameters(chainUV[k], chainUV[k + 1], w);
       const Vec3 n = surface.closestPoint(x, &hint).n;
       line.x.push_back(x);
