@@ -104,6 +104,15 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   RemeshOptions used = ro;
   used.scale = model.box.meanDimension();
   if (used.minEdgeLength <= 0.0) used.minEdgeLength = 1e-5 * model.box.diagonal();
+  // Where a parametrization folds at a CAD point, the normal turns faster the
+  // closer to the point, and the 6D edges never get short: MMG's default hmin
+  // (a thousandth of the model's size) there, in the curve stage and the patches.
+  for (const auto& job : jobs) {
+    const auto balls = gmshCall("surface " + std::to_string(job->patch().tag), [&] {
+      return job->foldedCorners(kFoldedCornerHmin * model.box.diagonal());
+    });
+    used.coarseBalls.insert(used.coarseBalls.end(), balls.begin(), balls.end());
+  }
   if (used.targetLength <= 0.0 && options.relativeSize > 0.0)
     used.targetLength = options.relativeSize * model.box.diagonal();
   // Clearances depend on h s only: the L choice below foresees them.

@@ -10,8 +10,8 @@
 
 #include "cad/CadModelData.hpp"
 #include "cad/PatchStage.hpp"
-#include "remesh/GradedSizes.hpp"
 #include "remesh/CurveStage.hpp"
+#include "remesh/GradedSizes.hpp"
 
 namespace remesh6d {
 

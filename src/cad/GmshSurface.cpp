@@ -511,6 +511,14 @@ Vec3 GmshSurface::normalAt(const Vec2& uv) const {
   return Vec3::UnitZ();
 }
 
+double GmshSurface::derivativeSine(const Vec2& uv) const {
+  Local e;
+  value(uv, e);
+  derivatives(e);
+  const double norms = e.su.norm() * e.sv.norm();
+  return norms > 0 ? e.su.cross(e.sv).norm() / norms : 0.0;
+}
+
 SurfacePoint GmshSurface::evaluate(const Vec2& uv) const {
   Local e;
   value(uv, e);

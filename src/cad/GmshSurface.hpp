@@ -29,6 +29,9 @@ class GmshSurface : public Surface {
   int tag() const { return tag_; }
   // The point and oriented normal at given parameters.
   SurfacePoint evaluate(const Vec2& uv) const;
+  // Sine of the angle between Su and Sv at uv: 0 at a pole (Su or Sv vanishes),
+  // and near 0 where the parametrization folds without vanishing (PatchJob::remesh).
+  double derivativeSine(const Vec2& uv) const;
   // True when uv lies on the trimmed face (not in a hole, not past a trim curve).
   bool inside(const Vec2& uv) const;
 

@@ -378,6 +378,17 @@ PatchJob::BadKind PatchJob::badKind(TriMesh::Index f, const Metric6D& metric, do
   return BadKind::kInside;
 }
 
+std::vector<CoarseBall> PatchJob::foldedCorners(double hmin) const {
+  std::vector<CoarseBall> out;
+  for (const CadPatch::Node& node : patch_->nodes) {
+    if (node.dim != 0) continue;
+    // 0 is a pole or an apex: the zero normal of a conical point handles those.
+    const double sine = surface_->derivativeSine(node.uv);
+    if (sine > 0 && sine < kFoldedSine) out.push_back(CoarseBall{node.x, 2.0 * hmin, hmin});
+  }
+  return out;
+}
+
 BadTriangles PatchJob::badTriangles(const RemeshOptions& options) const {
   const Metric6D metric(options.normalWeight());
   const double badCos = options.badAngleCosine();

@@ -20,6 +20,13 @@
 
 namespace remesh6d {
 
+// A CAD point where |Su x Sv| < kFoldedSine |Su| |Sv| is a folded corner
+// (PatchJob::foldedCorners), and the hmin around it is kFoldedCornerHmin times
+// the model's diagonal: MMG's default hmin (its HMINCOE, a thousandth of the
+// model's size).
+inline constexpr double kFoldedSine = 0.05;
+inline constexpr double kFoldedCornerHmin = 1e-3;
+
 // A curve edge to split: the curve and its ends (parameter and position).
 struct CurveEdgeSplit {
   int curve = 0;
@@ -60,6 +67,14 @@ class PatchJob {
   // finely and a coarse one, the coarse one's first edges (block.stp's plane
   // 411: 0.25 against 0.04).
   std::vector<CurveEdgeSplit> needleCurveEdges(const RemeshOptions& options) const;
+
+  // Balls of radius 2 hmin with that hmin, around the CAD points of the patch
+  // where its parametrization folds: Su and Sv less than kFoldedSine from
+  // parallel, neither vanishing (capot.brep's Bezier corners: 0.0013, 0.022 and
+  // 0.046; every other corner of the 20 models is above 0.7). The normal there
+  // turns the faster the closer to the point (by 35 degrees within 0.05 of a
+  // model 2,000 across), and refining after it only makes needles.
+  std::vector<CoarseBall> foldedCorners(double hmin) const;
 
   // Its triangles below theta_min / 2, by where they are.
   BadTriangles badTriangles(const RemeshOptions& options) const;

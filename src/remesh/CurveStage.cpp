@@ -1,10 +1,11 @@
 // The curve stage: feature curves are sampled once, before the patches, so that
 // patches sharing a curve share its nodes (conformity by construction).
+#include "remesh/CurveStage.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 #include "metric/Metric6D.hpp"
-#include "remesh/CurveStage.hpp"
 
 namespace remesh6d {
 
@@ -107,7 +108,8 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
         // below the smallest edge the patches may make: where the normal jumps
         // the 6D length never falls below the jump.
         if (hi - lo > 1e-14 * std::max(1.0, std::abs(hi)) &&
-            (nodes[i + 1].x - nodes[i].x).norm() >= 2.0 * options.minEdgeLength) {
+            (nodes[i + 1].x - nodes[i].x).norm() >=
+                2.0 * options.minEdgeLengthAt(0.5 * (nodes[i].x + nodes[i + 1].x))) {
           out.push_back(mid);
           metric.describe(mid, outNormals, outTargets);
           changed = true;

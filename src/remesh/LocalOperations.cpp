@@ -137,8 +137,8 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   if (mesh_.isLockedEdge(h)) return TriMesh::kInvalid;
   const auto& va = mesh_.vertex(mesh_.from(h));
   const auto& vb = mesh_.vertex(mesh_.to(h));
-  if ((va.x - vb.x).squaredNorm() < 4.0 * options_.minEdgeLength * options_.minEdgeLength)
-    return TriMesh::kInvalid;
+  const double hmin = options_.minEdgeLengthAt(0.5 * (va.x + vb.x));
+  if ((va.x - vb.x).squaredNorm() < 4.0 * hmin * hmin) return TriMesh::kInvalid;
   const Vec2 hint = surface_.blendParameters(va.uv, vb.uv, 0.5);
   SurfacePoint q = surface_.closestPoint(0.5 * (va.x + vb.x), &hint);
   // A long edge around a narrow fillet: the chord's midpoint lies inside the arc

@@ -1,6 +1,7 @@
 // The parameters of the method (Sections 4.1-4.5), in one place.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -10,6 +11,12 @@ namespace remesh6d {
 
 struct GuardBox {
   Vec3 lo, hi;  // 3D, axis-aligned
+};
+
+// A ball within which no edge shorter than 2 minEdgeLength is split (3D).
+struct CoarseBall {
+  Vec3 center;
+  double radius, minEdgeLength;
 };
 
 struct RemeshOptions {
@@ -33,6 +40,15 @@ struct RemeshOptions {
   // mesh stops refining at singular points (a cone's apex, a pole), where the
   // normal turns fully around within any distance and 6D lengths never shrink.
   double minEdgeLength = 0.0;
+  // Where a larger hmin holds (PatchJob::remesh: around the CAD points where the
+  // patch's parametrization folds).
+  std::vector<CoarseBall> coarseBalls;
+  double minEdgeLengthAt(const Vec3& x) const {
+    double h = minEdgeLength;
+    for (const CoarseBall& b : coarseBalls)
+      if ((x - b.center).squaredNorm() <= b.radius * b.radius) h = std::max(h, b.minEdgeLength);
+    return h;
+  }
   // FLIPEDGES guard: at most this many flips per call per edge on its input stack
   // (plus a constant), since the paper leaves its termination unproven.
   int flipBudgetPerEdge = 8;

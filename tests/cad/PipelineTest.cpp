@@ -14,6 +14,7 @@
 #include "cad/CadRemesher.hpp"
 #include "cad/GmshSession.hpp"
 #include "cad/MeshReader.hpp"
+#include "cad/PatchStage.hpp"
 #include "judge/MeshJudge.hpp"
 
 using namespace remesh6d;
@@ -497,11 +498,38 @@ TEST_CASE("pipeline: narrow CAD corners give up their first curve nodes, within 
   CHECK(t20.cornerWidening.edits == 0);
 }
 
+TEST_CASE("pipeline: where a parametrization folds at a CAD point, MMG's hmin holds around it") {
+  // capot.brep's Bezier surfaces 7 and 14 have a corner where Su and Sv are
+  // 0.07 degrees from opposite (|Su x Sv| = 0.0013 |Su| |Sv|), and 15 and 17
+  // two where they are 1.2 and 2.6 degrees from parallel. The normal turns 35
+  // degrees within 0.05 of the first; refining after it down to the global
+  // hmin (2e-5 of the diagonal) left 35 and 43 triangles below 15 degrees
+  // inside 0.3 of it, and surfaces 7 and 14 at 95.1% and 94.2% (measured).
+  const fs::path dir = test::scratchDir("folded_corners");
+  GmshSession session(0);
+  const CadRemeshSummary capot = remeshAtDefault("capot.brep", dir);
+  const double hmin = kFoldedCornerHmin * 2138.0;  // capot's diagonal: 2,138
+  REQUIRE(capot.used.coarseBalls.size() == 6);     // 3 points, each on 2 surfaces
+  for (const CoarseBall& b : capot.used.coarseBalls) {
+    CHECK(b.minEdgeLength == doctest::Approx(hmin).epsilon(0.01));
+    CHECK(b.radius == doctest::Approx(2.0 * b.minEdgeLength));
+  }
+  const Vec3 folded(-636.01, -667.80, 548.74);  // surface 7's corner
+  CHECK(std::any_of(capot.used.coarseBalls.begin(), capot.used.coarseBalls.end(),
+                    [&](const CoarseBall& b) { return (b.center - folded).norm() < 0.01; }));
+  for (const int tag : {7, 14}) {
+    CAPTURE(tag);
+    const CadPatchSummary* p = patchOf(capot, tag);
+    REQUIRE(p);
+    CHECK(p->qualityReached);
+  }
+}
+
 TEST_CASE("pipeline: a patch below the quality asked says where its bad triangles are") {
   // t20_data's faces 2 and 10-14 meet an arc at a 3-degree corner and run
   // nearly tangent to it: at the default options each has 2 triangles in such
   // corners and 8 with their three corners on the two curves, none inside
-  // (measured). capot's surface 17 has them inside, around one point.
+  // (measured). capot's surface 17 has them inside, near its two folded corners.
   const fs::path dir = test::scratchDir("bad_triangles");
   GmshSession session(0);
   const CadRemeshSummary t20 = remeshAtDefault("t20_data.step", dir);
