@@ -71,7 +71,7 @@ class PatchJob {
   // Balls of radius 2 hmin with that hmin, around the CAD points of the patch
   // where its parametrization folds: Su and Sv less than kFoldedSine from
   // parallel, neither vanishing (capot.brep's Bezier corners: 0.0013, 0.022 and
-  // 0.046; every other corner of the 20 models is above 0.7). The normal there
+  // 0.046; every other corner of the 20 models is above 0.64). The normal there
   // turns the faster the closer to the point (by 35 degrees within 0.05 of a
   // model 2,000 across), and refining after it only makes needles.
   std::vector<CoarseBall> foldedCorners(double hmin) const;
