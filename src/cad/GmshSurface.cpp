@@ -41,13 +41,6 @@ bool isSingular(const std::vector<double>& d1) {
   return !(su.cross(sv).norm() > 1e-8 * scale) || !(scale > 0);
 }
 
-struct GmshSurface::SegmentFiling {
-  std::vector<Segment> segments;  // in filing order
-  std::vector<int> cells;         // the cell of each
-  // Per cell, the index of its last filed segment (-1: none yet).
-  std::vector<int> last = std::vector<int>(kGrid * kGrid, -1);
-};
-
 GmshSurface::GmshSurface(const CadPatch& patch)
     : tag_(patch.tag),
       normalSign_(patch.normalSign),
@@ -126,7 +119,6 @@ GmshSurface::GmshSurface(const CadPatch& patch)
       uv[2 * i + 1] = w.y();
     }
   };
-  SegmentFiling filing;
   for (int curve : patch.curves) {
     gmsh::model::getParametrizationBounds(1, curve, tmin, tmax);
     for (int which = 0; which < 2; ++which) {
@@ -146,19 +138,8 @@ GmshSurface::GmshSurface(const CadPatch& patch)
         break;
       }
       for (std::size_t i = 1; 2 * i + 1 < uv.size(); ++i)
-        addSegment(Vec2(uv[2 * i - 2], uv[2 * i - 1]), Vec2(uv[2 * i], uv[2 * i + 1]), filing);
+        addSegment(Vec2(uv[2 * i - 2], uv[2 * i - 1]), Vec2(uv[2 * i], uv[2 * i + 1]));
     }
-  }
-  // Packed by a stable counting sort: a cell's segments stay in the order they
-  // were filed, the order the queries visit them in.
-  cellStart_.assign(kGrid * kGrid + 1, 0);
-  for (int c : filing.cells) ++cellStart_[c + 1];
-  for (int c = 0; c < kGrid * kGrid; ++c) cellStart_[c + 1] += cellStart_[c];
-  segments_.resize(filing.segments.size());
-  {
-    std::vector<int> next(cellStart_.begin(), cellStart_.end() - 1);
-    for (std::size_t k = 0; k < filing.segments.size(); ++k)
-      segments_[next[filing.cells[k]]++] = filing.segments[k];
   }
   if (!mapped) {
     for (int i = 0; i < kGrid * kGrid; ++i) cells_[i] = 3;
@@ -195,7 +176,7 @@ GmshSurface::GmshSurface(const CadPatch& patch)
   }
 }
 
-void GmshSurface::addSegment(const Vec2& a, const Vec2& bIn, SegmentFiling& filing) {
+void GmshSurface::addSegment(const Vec2& a, const Vec2& bIn) {
   const Vec2 b = blendParameters(a, bIn, 1.0);  // the short way across a seam
   ++segmentCount_;
   for (const Vec2& end : {a, b}) {
@@ -239,18 +220,11 @@ void GmshSurface::addSegment(const Vec2& a, const Vec2& bIn, SegmentFiling& fili
           continue;
         // Both ends' neighbourhoods mostly overlap: one copy per cell is enough
         // (a copy from the first end is then the cell's last entry).
-        const int cell = j2 * kGrid + i2;
-        if (const int last = filing.last[cell]; last >= 0 && filing.segments[last].id == id)
-          continue;
-        filing.last[cell] = static_cast<int>(filing.segments.size());
-        filing.segments.push_back(Segment{a + image, b + image, id});
-        filing.cells.push_back(cell);
+        auto& list = segments_[j2 * kGrid + i2];
+        if (!list.empty() && list.back().id == id) continue;
+        list.push_back(Segment{a + image, b + image, id});
       }
   }
-}
-
-GmshSurface::CellSegments GmshSurface::segmentsIn(int cell) const {
-  return {segments_.data() + cellStart_[cell], segments_.data() + cellStart_[cell + 1]};
 }
 
 int GmshSurface::crossesTrim(const Vec2& a, const Vec2& b) const {
@@ -281,7 +255,9 @@ int GmshSurface::crossesTrim(const Vec2& a, const Vec2& b) const {
         image.y() = (j - wj) / kGrid * span.y();
       }
       if (wi < 0 || wi >= kGrid || wj < 0 || wj >= kGrid) return -1;  // past the bounds
-      for (const Segment& s : segmentsIn(wj * kGrid + wi)) {
+      const auto it = segments_.find(wj * kGrid + wi);
+      if (it == segments_.end()) continue;
+      for (const Segment& s : it->second) {
         const Vec2 p = s.a + image, q = s.b + image;
         const double d1 = orient(a, b, p), d2 = orient(a, b, q);
         const double d3 = orient(p, q, a), d4 = orient(p, q, b);
@@ -387,7 +363,9 @@ int GmshSurface::parityInside(const Vec2& uvIn) const {
       image[a] = (unwrapped - w) / kGrid * span[a];
     }
     const int cell = a == 0 ? cj * kGrid + w : w * kGrid + ci;
-    for (const Segment& sgm : segmentsIn(cell)) {
+    const auto it = segments_.find(cell);
+    if (it == segments_.end()) continue;
+    for (const Segment& sgm : it->second) {
       const Vec2 p = sgm.a + image, q = sgm.b + image;
       if ((p[o] > line) == (q[o] > line)) continue;
       const double at = p[a] + (line - p[o]) * (q[a] - p[a]) / (q[o] - p[o]);
@@ -405,10 +383,12 @@ bool GmshSurface::onTrim(const Vec2& uvIn) const {
   const Vec2 uv = wrap(uvIn);
   const int c = cellOf(uv);
   if (c < 0) return false;
+  const auto it = segments_.find(c);
+  if (it == segments_.end()) return false;
   // Roundoff of the parameters, not the sampling error of a curved trim: only
   // points the curve's own polyline passes through (straight trims) count.
   const double tol = 1e-9 * (uvMax_ - uvMin_).norm();
-  for (const Segment& s : segmentsIn(c)) {
+  for (const Segment& s : it->second) {
     const Vec2 ab = s.b - s.a;
     const double len2 = ab.squaredNorm();
     const double w = len2 > 0 ? std::clamp((uv - s.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
@@ -513,10 +493,12 @@ Vec3 GmshSurface::normalAt(const Vec2& uv) const {
 
 double GmshSurface::derivativeSine(const Vec2& uv) const {
   Local e;
-  value(uv, e);
+  e.uv = uv;
   derivatives(e);
-  const double norms = e.su.norm() * e.sv.norm();
-  return norms > 0 ? e.su.cross(e.sv).norm() / norms : 0.0;
+  // A derivative vanishing up to roundoff has a direction made of roundoff.
+  const double su = e.su.norm(), sv = e.sv.norm();
+  if (!(std::min(su, sv) > 1e-8 * std::max(su, sv))) return 0.0;
+  return e.su.cross(e.sv).norm() / (su * sv);
 }
 
 SurfacePoint GmshSurface::evaluate(const Vec2& uv) const {

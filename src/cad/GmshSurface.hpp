@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "cad/CadModelData.hpp"
@@ -29,8 +30,9 @@ class GmshSurface : public Surface {
   int tag() const { return tag_; }
   // The point and oriented normal at given parameters.
   SurfacePoint evaluate(const Vec2& uv) const;
-  // Sine of the angle between Su and Sv at uv: 0 at a pole (Su or Sv vanishes),
-  // and near 0 where the parametrization folds without vanishing (PatchJob::remesh).
+  // Sine of the angle between Su and Sv at uv: 0 at a pole (Su or Sv vanishes,
+  // up to 1e-8 of the other), and near 0 where the parametrization folds
+  // (PatchJob::foldedCorners).
   double derivativeSine(const Vec2& uv) const;
   // True when uv lies on the trimmed face (not in a hole, not past a trim curve).
   bool inside(const Vec2& uv) const;
@@ -71,18 +73,7 @@ class GmshSurface : public Surface {
   int parityInside(const Vec2& uv) const;
   // uv lies on a sampled trim segment, up to roundoff.
   bool onTrim(const Vec2& uv) const;
-  struct Segment;
-  // The segments filed while the constructor samples the trim curves, before
-  // they are packed by cell.
-  struct SegmentFiling;
-  void addSegment(const Vec2& a, const Vec2& b, SegmentFiling& filing);
-  // The segments filed under a cell, in the order they were filed.
-  struct CellSegments {
-    const Segment *first, *last;
-    const Segment* begin() const { return first; }
-    const Segment* end() const { return last; }
-  };
-  CellSegments segmentsIn(int cell) const;
+  void addSegment(const Vec2& a, const Vec2& b);
 
   int tag_;
   int normalSign_;
@@ -112,10 +103,7 @@ class GmshSurface : public Surface {
   // surface; past it the face's parameter box decides.
   static constexpr long kInsideBudget = 2000;
   mutable std::atomic<long> insideLeft_{kInsideBudget};
-  // Packed by cell (cell c's are segments_[cellStart_[c], cellStart_[c + 1])):
-  // each of the few cells a trim query reads costs an index, not a hash lookup.
-  std::vector<Segment> segments_;
-  std::vector<int> cellStart_;
+  std::unordered_map<int, std::vector<Segment>> segments_;
   std::unique_ptr<Counters> counters_;
 };
 

@@ -71,7 +71,8 @@ class PatchJob {
   // Balls of radius 2 hmin with that hmin, around the CAD points of the patch
   // where its parametrization folds: Su and Sv less than kFoldedSine from
   // parallel, neither vanishing (capot.brep's Bezier corners: 0.0013, 0.022 and
-  // 0.046; every other corner of the 20 models is above 0.64). The normal there
+  // 0.046; every other CAD point of the 20 models where neither vanishes is
+  // above 0.64). The normal there
   // turns the faster the closer to the point (by 35 degrees within 0.05 of a
   // model 2,000 across), and refining after it only makes needles.
   std::vector<CoarseBall> foldedCorners(double hmin) const;
@@ -88,8 +89,8 @@ class PatchJob {
   // whose triangle touches another such needle, each only when the curve edge
   // left without it is no longer than 1.5 L (6D), the curve stage's own bound:
   // at a cusp the strip can stay narrow farther than that, and the needles
-  // there are the price of the accuracy asked (t20_data). None on a patch that
-  // reaches the quality asked.
+  // there are the price of the accuracy asked (t20_data). None on a patch whose
+  // angles reach the quality asked.
   std::vector<CurveNodeDrop> narrowCornerNodes(const RemeshOptions& options) const;
 
   // Cosine of the 6D angle at the CAD point `point` between the curves of the

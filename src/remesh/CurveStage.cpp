@@ -95,25 +95,24 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
     std::vector<Vec3> outNormals(normals.begin(), normals.begin() + ns);
     std::vector<double> outTargets(targets.begin(), targets.begin() + ns);
     for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
-      if (ratio(nodes, normals, targets, i, i + 1) > 1.5) {
+      const double lo = std::min(nodes[i].t, nodes[i + 1].t);
+      const double hi = std::max(nodes[i].t, nodes[i + 1].t);
+      const Vec3 chordMid = 0.5 * (nodes[i].x + nodes[i + 1].x);
+      // Parameters as close as roundoff allows: no midpoint left to add. Nor
+      // below the smallest edge the patches may make: where the normal jumps
+      // the 6D length never falls below the jump.
+      if (ratio(nodes, normals, targets, i, i + 1) > 1.5 &&
+          hi - lo > 1e-14 * std::max(1.0, std::abs(hi)) &&
+          (nodes[i + 1].x - nodes[i].x).norm() >= 2.0 * options.minEdgeLengthAt(chordMid)) {
         const double hint = 0.5 * (nodes[i].t + nodes[i + 1].t);
-        const CurvePoint p = curve.closestPoint(0.5 * (nodes[i].x + nodes[i + 1].x), &hint);
+        const CurvePoint p = curve.closestPoint(chordMid, &hint);
         // Keep the parameter strictly between its neighbours (a closest point can
         // jump on a curve that nearly touches itself).
-        const double lo = std::min(nodes[i].t, nodes[i + 1].t);
-        const double hi = std::max(nodes[i].t, nodes[i + 1].t);
         const CurveNode mid =
             p.t > lo && p.t < hi ? CurveNode{p.x, p.t} : CurveNode{curve.evaluate(hint).x, hint};
-        // Parameters as close as roundoff allows: no midpoint left to add. Nor
-        // below the smallest edge the patches may make: where the normal jumps
-        // the 6D length never falls below the jump.
-        if (hi - lo > 1e-14 * std::max(1.0, std::abs(hi)) &&
-            (nodes[i + 1].x - nodes[i].x).norm() >=
-                2.0 * options.minEdgeLengthAt(0.5 * (nodes[i].x + nodes[i + 1].x))) {
-          out.push_back(mid);
-          metric.describe(mid, outNormals, outTargets);
-          changed = true;
-        }
+        out.push_back(mid);
+        metric.describe(mid, outNormals, outTargets);
+        changed = true;
       }
       out.push_back(nodes[i + 1]);
       outNormals.insert(outNormals.end(), normals.begin() + (i + 1) * ns,

@@ -137,10 +137,11 @@ PatchRemesher::Index PatchRemesher::splitEdge(Index h) {
   if (mesh_.isLockedEdge(h)) return TriMesh::kInvalid;
   const auto& va = mesh_.vertex(mesh_.from(h));
   const auto& vb = mesh_.vertex(mesh_.to(h));
-  const double hmin = options_.minEdgeLengthAt(0.5 * (va.x + vb.x));
+  const Vec3 chordMid = 0.5 * (va.x + vb.x);
+  const double hmin = options_.minEdgeLengthAt(chordMid);
   if ((va.x - vb.x).squaredNorm() < 4.0 * hmin * hmin) return TriMesh::kInvalid;
   const Vec2 hint = surface_.blendParameters(va.uv, vb.uv, 0.5);
-  SurfacePoint q = surface_.closestPoint(0.5 * (va.x + vb.x), &hint);
+  SurfacePoint q = surface_.closestPoint(chordMid, &hint);
   // A long edge around a narrow fillet: the chord's midpoint lies inside the arc
   // by more than the fillet's width, and its closest point falls past the trim
   // line. The midpoint of the arc through a and b with their normals does not.

@@ -40,8 +40,9 @@ struct RemeshOptions {
   // mesh stops refining at singular points (a cone's apex, a pole), where the
   // normal turns fully around within any distance and 6D lengths never shrink.
   double minEdgeLength = 0.0;
-  // Where a larger hmin holds (PatchJob::remesh: around the CAD points where the
-  // patch's parametrization folds).
+  // Where a larger hmin holds, for every patch and curve: around the CAD points
+  // where a patch's parametrization folds (PatchJob::foldedCorners, gathered by
+  // remeshCadFile).
   std::vector<CoarseBall> coarseBalls;
   double minEdgeLengthAt(const Vec3& x) const {
     double h = minEdgeLength;

@@ -503,15 +503,15 @@ TEST_CASE("pipeline: where a parametrization folds at a CAD point, MMG's hmin ho
   // 0.07 degrees from opposite (|Su x Sv| = 0.0013 |Su| |Sv|), and 15 and 17
   // two where they are 1.2 and 2.6 degrees from parallel. The normal turns 35
   // degrees within 0.05 of the first; refining after it down to the global
-  // hmin (2e-5 of the diagonal) left 35 and 43 triangles below 15 degrees
+  // hmin (1e-5 of the diagonal) left 36 and 44 triangles below 15 degrees
   // inside 0.3 of it, and surfaces 7 and 14 at 95.1% and 94.2% (measured).
   const fs::path dir = test::scratchDir("folded_corners");
   GmshSession session(0);
   const CadRemeshSummary capot = remeshAtDefault("capot.brep", dir);
-  const double hmin = kFoldedCornerHmin * 2138.0;  // capot's diagonal: 2,138
-  REQUIRE(capot.used.coarseBalls.size() == 6);     // 3 points, each on 2 surfaces
+  const double hmin = kFoldedCornerHmin * capot.box.diagonal();  // 2.14 (diagonal 2,138)
+  REQUIRE(capot.used.coarseBalls.size() == 6);                   // 3 points, each on 2 surfaces
   for (const CoarseBall& b : capot.used.coarseBalls) {
-    CHECK(b.minEdgeLength == doctest::Approx(hmin).epsilon(0.01));
+    CHECK(b.minEdgeLength == doctest::Approx(hmin));
     CHECK(b.radius == doctest::Approx(2.0 * b.minEdgeLength));
   }
   const Vec3 folded(-636.01, -667.80, 548.74);  // surface 7's corner

@@ -47,7 +47,7 @@ TEST_CASE("coarse ball: no split below twice its hmin inside, the same mesh outs
   REQUIRE(plainInside > 20);
 
   const AnalyticRunResult far = runF3({CoarseBall{Vec3(100, 100, 100), 1.0, 1.0}});
-  CHECK(far.mesh.vertexSlots() == plain.mesh.vertexSlots());
+  REQUIRE(far.mesh.vertexSlots() == plain.mesh.vertexSlots());
   bool same = true;
   for (TriMesh::Index v = 0; v < plain.mesh.vertexSlots(); ++v)
     same = same && plain.mesh.position(v) == far.mesh.position(v);
