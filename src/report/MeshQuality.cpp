@@ -87,6 +87,9 @@ QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double
 
 namespace {
 
+// The share of good triangles the quality asked needs (qualityReached, anglesReached).
+constexpr double kGoodShareAsked = 0.99;
+
 double shareOf(long good, long total, long forced) {
   const long counted = total - forced;
   if (counted <= 0) return 1.0;
@@ -102,12 +105,12 @@ double goodShare(const std::vector<double>& minAngles, double minAngleDeg, long 
 }
 
 bool anglesReached(long good, long total, long forced) {
-  return shareOf(good, total, forced) >= 0.99;
+  return shareOf(good, total, forced) >= kGoodShareAsked;
 }
 
 bool qualityReached(const QualitySummary& q, const std::vector<double>& minAngles,
                     double minAngleDeg, long forced) {
-  return q.inverted <= 0 && goodShare(minAngles, minAngleDeg, forced) >= 0.99;
+  return q.inverted <= 0 && goodShare(minAngles, minAngleDeg, forced) >= kGoodShareAsked;
 }
 
 Stretch triangleStretch(const Vec3& a, const Vec3& b, const Vec3& c) {
