@@ -40,6 +40,15 @@ std::vector<CadPoint> extractPoints() {
   return points;
 }
 
+// How many times `curve` appears in the boundary of `surface`: twice for a seam.
+int boundaryUses(int surface, int curve) {
+  gmsh::vectorpair boundary;
+  gmsh::model::getBoundary({{2, surface}}, boundary, false, false, false);
+  return static_cast<int>(std::count_if(boundary.begin(), boundary.end(), [&](const auto& dt) {
+    return std::abs(dt.second) == curve;
+  }));
+}
+
 CadCurve extractCurve(int tag, const std::map<int, const CadPoint*>& points) {
   CadCurve c;
   c.tag = tag;
@@ -78,7 +87,8 @@ CadCurve extractCurve(int tag, const std::map<int, const CadPoint*>& points) {
   std::vector<std::size_t> elements, elementNodes;
   gmsh::model::mesh::getElementsByType(1, elements, elementNodes, tag);
   c.degenerate = elements.empty();
-  if (c.degenerate) return c;
+  if (c.degenerate) return c;  // a pole or an apex: once in its face's boundary, no border
+  if (up.size() == 1) c.border = boundaryUses(up[0], tag) == 1;
 
   // Gmsh's 1D mesh is monotone in t, so sorting by t gives the chain.
   std::vector<std::size_t> order(nodes.size());

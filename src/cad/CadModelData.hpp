@@ -28,6 +28,9 @@ struct CadCurve {
   std::vector<double> t;
   std::vector<Vec3> x;
   std::vector<int> surfaces;  // adjacent surface tags
+  // An open shell's border: one surface, on one side only (a seam has its
+  // surface on both). The curve stage measures it with its conormal too.
+  bool border = false;
 };
 
 struct CadPatch {

@@ -8,6 +8,7 @@
 #include "cad/GmshCurve.hpp"
 #include "cad/GmshSession.hpp"
 #include "cad/ParallelFor.hpp"
+#include "remesh/ConormalSide.hpp"
 
 namespace remesh6d {
 
@@ -48,6 +49,11 @@ CurveTargets resampleModelCurves(const CadModelData& model,
                                                           clearanceByTag.at(s), g));
           sidePtrs.push_back(sides.back().get());
         }
+      std::unique_ptr<ConormalSide> wall;
+      if (c.border && sidePtrs.size() == 1) {
+        wall = std::make_unique<ConormalSide>(*sidePtrs.front());
+        sidePtrs.push_back(wall.get());
+      }
       // A free curve (no surface) keeps Gmsh's nodes: no normal to measure with.
       if (sidePtrs.empty()) {
         resampled[i] = std::move(nodes);

@@ -73,6 +73,36 @@ TEST_CASE("real files load, mesh and extract") {
   }
 }
 
+TEST_CASE("an open shell's border curves are told from seams and shared curves") {
+  // cyl_seam_loop.brep: one cylinder face with a hole whose two loops meet on
+  // the seam; the seam bounds the face on both sides, the loops and the two
+  // circles on one. filleted_box.brep is closed: no border.
+  GmshSession session(0);
+  for (const auto& [name, closed] :
+       {std::pair{"cyl_seam_loop.brep", false}, std::pair{"filleted_box.brep", true}}) {
+    CAPTURE(name);
+    const std::string path = std::string(REMESH6D_CAD_INPUTS) + "/" + name;
+    loadCadFile(path);
+    makeInitialMesh(path, 0.0);
+    const CadModelData model = extractModel();
+    int borders = 0, seams = 0;
+    for (const auto& c : model.curves) {
+      if (c.border) {
+        ++borders;
+        CHECK(c.surfaces.size() == 1);
+      } else if (c.surfaces.size() == 1) {
+        ++seams;
+      }
+    }
+    if (closed) {
+      CHECK(borders == 0);
+    } else {
+      CHECK(borders >= 3);
+      CHECK(seams >= 1);
+    }
+  }
+}
+
 TEST_CASE("IGES faces are sewn automatically") {
   GmshSession session(0);
   loadCadFile(std::string(REMESH6D_CAD_INPUTS) + "/hammer.iges");

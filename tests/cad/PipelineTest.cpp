@@ -525,11 +525,33 @@ TEST_CASE("pipeline: where a parametrization folds at a CAD point, MMG's hmin ho
   }
 }
 
+TEST_CASE("pipeline: an open shell's border follows its turning in the face") {
+  // capot.brep is an open shell. Its border curves bend inside their faces,
+  // which no face's normal sees: at the default options their chords were
+  // 19.7 long and 0.28 to 0.66 off the face, the mesh's Hausdorff distance
+  // 0.663 while everything else lay within 0.08 (measured, session 16).
+  // Measured with their conormals too, they bend by h s |db| <= 1.5 L.
+  const fs::path dir = test::scratchDir("border");
+  GmshSession session(0);
+  const CadRemeshSummary capot = remeshAtDefault("capot.brep", dir);
+  const std::string model = std::string(REMESH6D_CAD_INPUTS) + "/capot.brep";
+  const TriangleSoup mesh = readTriangleMesh((dir / "capot.brep.msh").string());
+  const CadReference cad(model);
+  JudgeOptions o;
+  o.surfaceSamples = 100000;
+  const JudgeFigures f = judgeMesh(mesh, cad.reference(), o);
+  MESSAGE("capot, " << capot.triangles << " triangles: Hausdorff " << f.hausdorff);
+  CHECK(f.topology.boundaryEdges > 0);
+  CHECK(f.hausdorff < 0.1);
+}
+
 TEST_CASE("pipeline: a patch below the quality asked says where its bad triangles are") {
   // t20_data's faces 2 and 10-14 meet an arc at a 3-degree corner and run
   // nearly tangent to it: at the default options each has 2 triangles in such
   // corners and 8 with their three corners on the two curves, none inside
-  // (measured). capot's surface 17 has them inside, near its two folded corners.
+  // (measured). capot's surface 15 has them inside, near its two folded corners
+  // (and so had its mirror, surface 17, until its border curves followed their
+  // turning in session 16).
   const fs::path dir = test::scratchDir("bad_triangles");
   GmshSession session(0);
   const CadRemeshSummary t20 = remeshAtDefault("t20_data.step", dir);
@@ -542,10 +564,10 @@ TEST_CASE("pipeline: a patch below the quality asked says where its bad triangle
     CHECK(p.bad.inside == 0);
   }
   const CadRemeshSummary capot = remeshAtDefault("capot.brep", dir);
-  const CadPatchSummary* surface17 = patchOf(capot, 17);
-  REQUIRE(surface17);
-  CHECK(!surface17->qualityReached);
-  CHECK(surface17->bad.inside > surface17->bad.atSharpCorners + surface17->bad.onCurves);
+  const CadPatchSummary* surface15 = patchOf(capot, 15);
+  REQUIRE(surface15);
+  CHECK(!surface15->qualityReached);
+  CHECK(surface15->bad.inside > surface15->bad.atSharpCorners + surface15->bad.onCurves);
 
   // The triangle a CAD corner forces does not hold its patch below the quality:
   // hammer.iges's faces 11 and 17 have 5 triangles each, one of them alone in a
