@@ -28,7 +28,7 @@ std::map<int, GradedSizes> curveGrading(const CadModelData& model,
                                         const std::vector<std::vector<CurveNode>>& resampled,
                                         const RemeshOptions& options, int threads) {
   const Metric6D metric(options.normalWeight());
-  const double shortLength = 0.5 * options.targetLength;  // SizeField's rule
+  const double shortLength = kShortEdge * options.targetLength;  // SizeField's rule
   const double floor = options.sizeFloor();
   const double none = std::numeric_limits<double>::infinity();
   // Per curve: its nodes once per side, side after side; the first pass's

@@ -547,7 +547,7 @@ std::vector<CurveNodeDrop> PatchJob::narrowCornerNodes(const RemeshOptions& opti
   // than the curve stage lets an edge be: the deviation from the surface stays
   // what it is elsewhere (without this bound t20_data's Hausdorff distance
   // rose 3.3 times, at its cusps).
-  const double longest = 1.5 * options.targetLength;
+  const double longest = kLongEdge * options.targetLength;
   const auto firstEdgeChain = [&](TriMesh::Index point, TriMesh::Index v) {
     for (const auto& [tag, chain] : chains_) {
       const std::size_t n = chain.size();

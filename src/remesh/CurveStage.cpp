@@ -101,7 +101,7 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
       // Parameters as close as roundoff allows: no midpoint left to add. Nor
       // below the smallest edge the patches may make: where the normal jumps
       // the 6D length never falls below the jump.
-      if (ratio(nodes, normals, targets, i, i + 1) > 1.5 &&
+      if (ratio(nodes, normals, targets, i, i + 1) > kLongEdge &&
           hi - lo > 1e-14 * std::max(1.0, std::abs(hi)) &&
           (nodes[i + 1].x - nodes[i].x).norm() >= 2.0 * options.minEdgeLengthAt(chordMid)) {
         const double hint = 0.5 * (nodes[i].t + nodes[i + 1].t);
@@ -130,9 +130,9 @@ std::vector<CurveNode> resampleCurve(const Curve& curve, const std::vector<const
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t i = 1; i + 1 < nodes.size(); ++i) {
-      const bool shortSide = ratio(nodes, normals, targets, i - 1, i) < 0.5 ||
-                             ratio(nodes, normals, targets, i, i + 1) < 0.5;
-      if (!shortSide || ratio(nodes, normals, targets, i - 1, i + 1) > 1.5) continue;
+      const bool shortSide = ratio(nodes, normals, targets, i - 1, i) < kShortEdge ||
+                             ratio(nodes, normals, targets, i, i + 1) < kShortEdge;
+      if (!shortSide || ratio(nodes, normals, targets, i - 1, i + 1) > kLongEdge) continue;
       nodes.erase(nodes.begin() + static_cast<std::ptrdiff_t>(i));
       normals.erase(normals.begin() + static_cast<std::ptrdiff_t>(i * ns),
                     normals.begin() + static_cast<std::ptrdiff_t>((i + 1) * ns));

@@ -70,7 +70,7 @@ void PatchRemesher::flipEdges() {
         // there Delaunay's long edges grade the flat regions next to the fronts
         // down (f4 at s = 25, L = 0.5: 160,147 triangles instead of 144,469).
         conditionB = after < before - kAngleGain;
-        if (conditionB && length(c, d) > std::max(1.5 * targetOf(c, d), length(x, y)) &&
+        if (conditionB && length(c, d) > std::max(kLongEdge * targetOf(c, d), length(x, y)) &&
             !(options_.normalWeight() == 0.0 && isFlatQuad(x, y, c, d))) {
           conditionB = false;
           ++stats_.flipRefusedLength;

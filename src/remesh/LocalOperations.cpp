@@ -47,8 +47,8 @@ PatchRemesher::PatchRemesher(TriMesh& mesh, const Surface& surface, const Remesh
           std::cos((options.inversionAngleDeg -
                     std::min(kNearlyInvertedMarginDeg, 0.5 * options.inversionAngleDeg)) *
                    kDegree)),
-      longLength_(1.5 * options.targetLength),
-      shortLength_(0.5 * options.targetLength),
+      longLength_(kLongEdge * options.targetLength),
+      shortLength_(kShortEdge * options.targetLength),
       minAngle_(options.minAngleDeg * kDegree),
       cosHalfMinAngle_(options.badAngleCosine()),
       maxAngle_((180.0 - 2.0 * options.minAngleDeg) * kDegree) {}

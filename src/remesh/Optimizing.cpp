@@ -40,7 +40,7 @@ void PatchRemesher::collapseShortEdges() {
     for (int i = 0; i < 3 && mesh_.faceAlive(f); ++i) {
       const Index h = 3 * f + i;
       const Index a = mesh_.from(h), b = mesh_.to(h);
-      if (mesh_.isLockedEdge(h) || length(a, b) >= 0.5 * targetOf(a, b)) continue;
+      if (mesh_.isLockedEdge(h) || length(a, b) >= kShortEdge * targetOf(a, b)) continue;
       if (collapseEdge(h, longLength_)) i = -1;  // face f may hold new short edges
     }
   }

@@ -65,7 +65,7 @@ class PatchRemesher {
   // The smallest 6D angle of the faces left by removing from(h) onto to(h), or -1
   // when topology or the length bound forbids it (cheap: no surface queries):
   // no edge left longer than maxLength or targetFactor times its local target.
-  double collapseQuality(Index h, double maxLength, double targetFactor = 1.5);
+  double collapseQuality(Index h, double maxLength, double targetFactor = kLongEdge);
   bool collapseOnto(Index h);  // removes from(h): inversion and fold tests, then commits
 
   // ---- optimizing phases (Optimizing.cpp, Smoothing.cpp) ----------------------

@@ -19,6 +19,12 @@ struct CoarseBall {
   double radius, minEdgeLength;
 };
 
+// The length band of the paper (Figs. 7 and 8), in units of an edge's local
+// target: SAMPLING splits an edge longer than kLongEdge, OPTIMIZING collapses
+// one shorter than kShortEdge; the curve stage resamples by the same band.
+inline constexpr double kLongEdge = 1.5;
+inline constexpr double kShortEdge = 0.5;
+
 struct RemeshOptions {
   double targetLength = 0.0;        // L (L_min of the paper), a 6D length; must be > 0
   double anisotropy = 1.0;          // s >= 0; 0 gives a plain isotropic remesher

@@ -56,7 +56,7 @@ void PatchRemesher::sampling() {
           longest = 3 * f + i;
         }
       }
-      if (longestRatio <= 1.5) continue;
+      if (longestRatio <= kLongEdge) continue;
       if (splits == budget) {
         ++stats_.splitGuardHits;
         queue.clear();

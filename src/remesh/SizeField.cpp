@@ -16,8 +16,8 @@
 namespace remesh6d {
 
 namespace {
-// 1.5 / 0.5: the longest edge SAMPLING leaves over the shortest OPTIMIZING keeps.
-constexpr double kLockedRatio = 3.0;
+// The longest edge SAMPLING leaves over the shortest OPTIMIZING keeps.
+constexpr double kLockedRatio = kLongEdge / kShortEdge;
 }  // namespace
 
 void PatchRemesher::initSizes() {

@@ -135,7 +135,8 @@ bool PatchRemesher::smoothVertex(Index v) {
     // drift (without this, f4's flat-region triangles at L = 0.5 were 2.3 times
     // larger at s = 0.1 than at s = 25).
     if (!(after <= cosHalfMinAngle_)) return false;
-    if (longestAfter > std::max(longest, 2.25) || shortestAfter < std::min(shortest, 0.25))
+    if (longestAfter > std::max(longest, kLongEdge * kLongEdge) ||
+        shortestAfter < std::min(shortest, kShortEdge * kShortEdge))
       return false;
     // The acos last, as only a move passing the tests above needs the sums.
     double sumBefore = 0.0, sumAfter = 0.0;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "metric/Metric6D.hpp"
+#include "remesh/RemeshOptions.hpp"
 
 namespace remesh6d {
 
@@ -62,10 +63,10 @@ QualitySummary summarizeQuality(const TriMesh& mesh, double normalWeight, double
     q.lengthP95 = at(0.95);
     q.lengthMax = lengths.back();
     const auto inRange = std::count_if(lengths.begin(), lengths.end(),
-                                       [](double l) { return l >= 0.5 && l <= 1.5; });
+                                       [](double l) { return l >= kShortEdge && l <= kLongEdge; });
     q.lengthFractionInRange = static_cast<double>(inRange) / static_cast<double>(lengths.size());
     q.edgesTooLong =
-        std::count_if(lengths.begin(), lengths.end(), [](double l) { return l > 1.5; });
+        std::count_if(lengths.begin(), lengths.end(), [](double l) { return l > kLongEdge; });
   }
 
   if (surface) {
