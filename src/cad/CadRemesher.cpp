@@ -304,6 +304,20 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     setVolumeMeshingOptions(written.nodes);
     applyGmshNumbers(options.gmshNumbers);
     gmshCall("'" + input + "': volume meshing failed", [] { gmsh::model::mesh::generate(3); });
+    // Gmsh can print its error and return (its mesh lock left set by an
+    // earlier failure, for one): a volume without tetrahedra is a failure too.
+    for (const int volume : model.volumes) {
+      // Fresh arrays each time: Gmsh 4.8.4 takes a filled one for a preallocation.
+      std::vector<std::size_t> tets, tetNodes;
+      gmsh::model::mesh::getElementsByType(4, tets, tetNodes, volume);
+      if (tets.empty()) {
+        std::string last;
+        gmsh::logger::getLastError(last);
+        throw std::runtime_error("'" + input +
+                                 "': volume meshing failed: no tetrahedra in volume " +
+                                 std::to_string(volume) + (last.empty() ? "" : " (" + last + ")"));
+      }
+    }
     std::vector<std::size_t> tets, tetNodes;
     gmsh::model::mesh::getElementsByType(4, tets, tetNodes);
     summary.tetrahedra = static_cast<long>(tets.size());

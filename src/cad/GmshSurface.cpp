@@ -30,6 +30,16 @@ Vec3 vec(const std::vector<double>& a, std::size_t i = 0) {
   return Vec3(a[3 * i], a[3 * i + 1], a[3 * i + 2]);
 }
 
+// The two uv images of a curve's samples (reparametrizeOnSurface's `which`)
+// agree up to roundoff: the curve is no seam of the face.
+bool sameImage(const std::vector<double>& a, const std::vector<double>& b, const Vec2& span) {
+  if (a.size() != b.size()) return false;
+  const double tol = 1e-12 * span.norm();
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::abs(a[i] - b[i]) > tol) return false;
+  return true;
+}
+
 }  // namespace
 
 // At a pole OCC may return a finite but meaningless normal (on sphere_rhino.igs
@@ -119,6 +129,7 @@ GmshSurface::GmshSurface(const CadPatch& patch)
       uv[2 * i + 1] = w.y();
     }
   };
+  std::vector<double> firstImage;
   for (int curve : patch.curves) {
     gmsh::model::getParametrizationBounds(1, curve, tmin, tmax);
     for (int which = 0; which < 2; ++which) {
@@ -137,6 +148,12 @@ GmshSurface::GmshSurface(const CadPatch& patch)
         if (which == 0) mapped = false;
         break;
       }
+      // Off a seam both images are the same uv: filed twice, every crossing of
+      // the curve would count twice and the parity test would put the points
+      // just past it on its other side (crankarm.brep: points in a hole 0.08
+      // from its edge were on the face).
+      if (which == 1 && sameImage(firstImage, uv, span)) break;
+      if (which == 0) firstImage = uv;
       for (std::size_t i = 1; 2 * i + 1 < uv.size(); ++i)
         addSegment(Vec2(uv[2 * i - 2], uv[2 * i - 1]), Vec2(uv[2 * i], uv[2 * i + 1]));
     }

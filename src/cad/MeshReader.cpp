@@ -329,6 +329,7 @@ std::vector<WeightedPoint> CadReference::sample(std::size_t count) const {
     n += static_cast<std::size_t>(j.k * j.k);
   }
   std::vector<WeightedPoint> out(n);
+  std::vector<char> onFace(n, 0);
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t j; (j = next.fetch_add(1)) < jobs.size();) {
@@ -346,7 +347,9 @@ std::vector<WeightedPoint> CadReference::sample(std::size_t count) const {
             const Vec3 x = (1 - u - v) * patch.points[tri[0]] + u * patch.points[tri[1]] +
                            v * patch.points[tri[2]];
             const Vec2 hint = (1 - u - v) * uv[0] + u * uv[1] + v * uv[2];
-            out[slot++] = {patch.surface->closestPoint(x, &hint).x, w};
+            const SurfacePoint q = patch.surface->closestPoint(x, &hint);
+            onFace[slot] = patch.surface->inside(q.uv);
+            out[slot++] = {q.x, w};
           }
     }
   };
@@ -354,6 +357,15 @@ std::vector<WeightedPoint> CadReference::sample(std::size_t count) const {
   for (int t = 1; t < threads_; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
+  // The guide mesh's chords cross its trim curves: along a hole they cut into
+  // it, and the projections of the samples there land on the untrimmed surface,
+  // in the hole, up to the guide's chord error from the face (crankarm.brep:
+  // 0.094 from a mesh whose every point was within 0.025 of the face, and more
+  // at 128,000 triangles than at 32,000). Only samples on the face count.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (onFace[i]) out[kept++] = out[i];
+  out.resize(kept);
   return out;
 }
 

@@ -27,8 +27,12 @@ constexpr double kInsertionsFloor = 10000.0;
 // three. Presumably the perturbation has to clear the recovery's own
 // tolerances on our many exactly coplanar and cocircular points (planes,
 // cylinders); at 1e-8 of the size it moves no point visibly, and the surface
-// nodes come back unmoved (compared on pump_carter).
-constexpr double kRandomFactor = 1e-8;
+// nodes come back unmoved (compared on pump_carter). After session 16's trim
+// test fix pump_carter failed again at 1e-8 and 5e-8, and block.stp at 2e-8;
+// 1e-7 meshed every closed model of cad_inputs at 0.05 (block.stp in 205 s
+// instead of 53). Gmsh cannot try again in the same process: a failed
+// generate(3) leaves its mesh lock set, and the next one returns at once.
+constexpr double kRandomFactor = 1e-7;
 
 }  // namespace
 

@@ -20,6 +20,17 @@ Vec2 nearestUV(const CadPatch& patch, const Vec3& p) {
   return best->uv;
 }
 
+// A 2 x 2 plate with a hole of radius 0.5 at its centre, meshed and extracted.
+CadModelData plateWithHole(const char* name) {
+  return test::buildMeshAndExtract(name, [] {
+    gmsh::model::occ::addRectangle(0, 0, 0, 2, 2, 1);
+    gmsh::model::occ::addDisk(1, 1, 0, 0.5, 0.5, 2);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::cut({{2, 1}}, {{2, 2}}, out, map);
+  });
+}
+
 }  // namespace
 
 TEST_CASE("cylinder: exact projection from a hint, outward normal, seam") {
@@ -168,13 +179,7 @@ TEST_CASE("curves: closed circle chains and exact curve projection") {
 
 TEST_CASE("trimmed face: projection stays on the face, not in its hole") {
   GmshSession session(0);
-  const CadModelData model = test::buildMeshAndExtract("plate", [] {
-    gmsh::model::occ::addRectangle(0, 0, 0, 2, 2, 1);
-    gmsh::model::occ::addDisk(1, 1, 0, 0.5, 0.5, 2);
-    gmsh::vectorpair out;
-    std::vector<gmsh::vectorpair> map;
-    gmsh::model::occ::cut({{2, 1}}, {{2, 2}}, out, map);
-  });
+  const CadModelData model = plateWithHole("plate");
   REQUIRE(model.patches.size() == 1);
   const GmshSurface surface(model.patches[0]);
   // From a hint on the face at x = 0.3, a point above the hole's centre: the
@@ -185,6 +190,38 @@ TEST_CASE("trimmed face: projection stays on the face, not in its hole") {
   const SurfacePoint q = surface.closestPoint(Vec3(1, 1, 0.2), &on.uv);
   CHECK((q.x - Vec3(1, 1, 0)).norm() > 0.45);
   CHECK(surface.inside(q.uv));
+}
+
+TEST_CASE("trimmed face: points just past a trim curve are off the face") {
+  // The trim test counts the trim curves crossed on the way to a classified
+  // cell of its uv grid (256 x 256 over the parameter box). Each curve was
+  // filed twice (both images of reparametrizeOnSurface, the same uv off a
+  // seam), so one crossing counted twice, and a point in the hole within a
+  // cell or two of its rim was on the face; crankarm's judge counted samples
+  // there 0.08 from the face.
+  GmshSession session(0);
+  const CadModelData model = plateWithHole("plate_rim");
+  REQUIRE(model.patches.size() == 1);
+  const CadPatch& patch = model.patches[0];
+  const GmshSurface surface(patch);
+  const double cell = (patch.uvMax - patch.uvMin).maxCoeff() / 256.0;
+  int wrong = 0, disagree = 0, tested = 0;
+  for (int k = 0; k < 64; ++k) {
+    const double a = 2.0 * kPi * (k + 0.5) / 64.0;
+    for (const double r :
+         {0.5 - 0.6 * cell, 0.5 - 1.5 * cell, 0.5 + 0.6 * cell, 0.5 + 1.5 * cell}) {
+      const Vec3 x(1 + r * std::cos(a), 1 + r * std::sin(a), 0);
+      std::vector<double> uv;
+      gmsh::model::getParametrization(2, patch.tag, {x.x(), x.y(), x.z()}, uv);
+      const bool onFace = r > 0.5;
+      if (surface.inside(Vec2(uv[0], uv[1])) != onFace) ++wrong;
+      if ((gmsh::model::isInside(2, patch.tag, uv) > 0) != onFace) ++disagree;
+      ++tested;
+    }
+  }
+  CHECK(tested == 256);
+  CHECK(disagree == 0);  // Gmsh's own test, the reference
+  CHECK(wrong == 0);
 }
 
 // Gmsh 4.8.4 has no documented thread-safety; the patch stage calls these from

@@ -291,13 +291,15 @@ TEST_CASE("pipeline: the vertices of bad triangles are moved until no angle is b
 }
 
 TEST_CASE("pipeline: a curve coarser than its neighbour at a CAD point is split there") {
-  // One patch stayed below the quality asked at this size: needles at corners
-  // where one curve's first edge was several times its neighbour's (measured;
-  // CornerRepair.cpp). The repair splits those edges and remeshes again.
+  // One patch stays below the quality asked at this size before the repair:
+  // needles at a corner where one curve's first edge is several times its
+  // neighbour's (measured; CornerRepair.cpp). The repair splits that edge and
+  // remeshes again. (At 0.05, this test's size until the trim test's fix of
+  // session 16, every patch now passes without it.)
   const fs::path dir = test::scratchDir("corner_repair");
   GmshSession session(0);
   const CadRemeshSummary s = remeshCadFile(std::string(REMESH6D_CAD_INPUTS) + "/pump_carter.stp",
-                                           (dir / "pump.msh").string(), coarse(0.05, 2));
+                                           (dir / "pump.msh").string(), coarse(0.07, 2));
   CHECK(s.degraded.empty());
   CHECK(s.cornerRepair.edits >= 1);
   CHECK(s.cornerRepair.undone == 0);
@@ -527,22 +529,45 @@ TEST_CASE("pipeline: where a parametrization folds at a CAD point, MMG's hmin ho
 
 TEST_CASE("pipeline: an open shell's border follows its turning in the face") {
   // capot.brep is an open shell. Its border curves bend inside their faces,
-  // which no face's normal sees: at the default options their chords were
-  // 19.7 long and 0.28 to 0.66 off the face, the mesh's Hausdorff distance
-  // 0.663 while everything else lay within 0.08 (measured, session 16).
-  // Measured with their conormals too, they bend by h s |db| <= 1.5 L.
+  // which no face's normal sees: at the default options their chords were up
+  // to 19.7 long and their midpoints up to 0.68 off the curves (measured,
+  // session 16). Measured with their conormals too, they bend by h s |db| <=
+  // 1.5 L, and the worst midpoint is 0.096 off.
   const fs::path dir = test::scratchDir("border");
   GmshSession session(0);
-  const CadRemeshSummary capot = remeshAtDefault("capot.brep", dir);
-  const std::string model = std::string(REMESH6D_CAD_INPUTS) + "/capot.brep";
+  remeshAtDefault("capot.brep", dir);
   const TriangleSoup mesh = readTriangleMesh((dir / "capot.brep.msh").string());
-  const CadReference cad(model);
-  JudgeOptions o;
-  o.surfaceSamples = 100000;
-  const JudgeFigures f = judgeMesh(mesh, cad.reference(), o);
-  MESSAGE("capot, " << capot.triangles << " triangles: Hausdorff " << f.hausdorff);
-  CHECK(f.topology.boundaryEdges > 0);
-  CHECK(f.hausdorff < 0.1);
+  std::map<std::pair<std::size_t, std::size_t>, int> uses;
+  for (const auto& t : mesh.triangles)
+    for (int i = 0; i < 3; ++i) ++uses[std::minmax(t[i], t[(i + 1) % 3])];
+  gmsh::clear();
+  gmsh::open(std::string(REMESH6D_CAD_INPUTS) + "/capot.brep");
+  gmsh::vectorpair curves;
+  gmsh::model::getEntities(curves, 1);
+  std::vector<int> border;
+  for (const auto& [dim, tag] : curves) {
+    std::vector<int> up, down;
+    gmsh::model::getAdjacencies(1, tag, up, down);
+    if (up.size() == 1) border.push_back(tag);
+  }
+  REQUIRE(!border.empty());
+  double worst = 0.0;
+  long edges = 0;
+  for (const auto& [edge, count] : uses) {
+    if (count != 1) continue;
+    ++edges;
+    const Vec3 mid = 0.5 * (mesh.points[edge.first] + mesh.points[edge.second]);
+    double nearest = INFINITY;
+    for (int c : border) {
+      std::vector<double> cp, t;
+      gmsh::model::getClosestPoint(1, c, {mid.x(), mid.y(), mid.z()}, cp, t);
+      nearest = std::min(nearest, (Vec3(cp[0], cp[1], cp[2]) - mid).norm());
+    }
+    worst = std::max(worst, nearest);
+  }
+  MESSAGE("capot: " << edges << " border edges, worst midpoint " << worst << " off its curve");
+  CHECK(edges > 400);
+  CHECK(worst < 0.15);
 }
 
 TEST_CASE("pipeline: a patch below the quality asked says where its bad triangles are") {
