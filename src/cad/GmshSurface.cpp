@@ -30,14 +30,12 @@ Vec3 vec(const std::vector<double>& a, std::size_t i = 0) {
   return Vec3(a[3 * i], a[3 * i + 1], a[3 * i + 2]);
 }
 
-// The two uv images of a curve's samples (reparametrizeOnSurface's `which`)
-// agree up to roundoff: the curve is no seam of the face.
-bool sameImage(const std::vector<double>& a, const std::vector<double>& b, const Vec2& span) {
-  if (a.size() != b.size()) return false;
+// Sample i of a curve has the same uv, up to roundoff, in both images of
+// reparametrizeOnSurface (`which` 0 and 1): it is not on a seam of the face.
+bool samePoint(const std::vector<double>& a, const std::vector<double>& b, std::size_t i,
+               const Vec2& span) {
   const double tol = 1e-12 * span.norm();
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::abs(a[i] - b[i]) > tol) return false;
-  return true;
+  return std::abs(a[2 * i] - b[2 * i]) <= tol && std::abs(a[2 * i + 1] - b[2 * i + 1]) <= tol;
 }
 
 }  // namespace
@@ -151,11 +149,17 @@ GmshSurface::GmshSurface(const CadPatch& patch)
       // Off a seam both images are the same uv: filed twice, every crossing of
       // the curve would count twice and the parity test would put the points
       // just past it on its other side (crankarm.brep: points in a hole 0.08
-      // from its edge were on the face).
-      if (which == 1 && sameImage(firstImage, uv, span)) break;
-      if (which == 0) firstImage = uv;
-      for (std::size_t i = 1; 2 * i + 1 < uv.size(); ++i)
+      // from its edge were on the face). A curve can also touch a seam at a
+      // point only (a circle on a cylinder, at its ends): its second image
+      // differs there, so the test is per segment.
+      const bool sameCount = which == 1 && firstImage.size() == uv.size();
+      for (std::size_t i = 1; 2 * i + 1 < uv.size(); ++i) {
+        if (sameCount && samePoint(firstImage, uv, i - 1, span) &&
+            samePoint(firstImage, uv, i, span))
+          continue;
         addSegment(Vec2(uv[2 * i - 2], uv[2 * i - 1]), Vec2(uv[2 * i], uv[2 * i + 1]));
+      }
+      if (which == 0) firstImage = uv;
     }
   }
   if (!mapped) {
