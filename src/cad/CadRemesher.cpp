@@ -313,9 +313,9 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
       if (tets.empty()) {
         std::string last;
         gmsh::logger::getLastError(last);
-        throw std::runtime_error("'" + input +
-                                 "': volume meshing failed: no tetrahedra in volume " +
-                                 std::to_string(volume) + (last.empty() ? "" : " (" + last + ")"));
+        throw std::runtime_error(
+            "'" + input + "': volume meshing failed: no tetrahedra in volume " +
+            std::to_string(volume) + (last.empty() ? "" : " (" + firstLine(last) + ")"));
       }
     }
     std::vector<std::size_t> tets, tetNodes;
