@@ -23,7 +23,7 @@
 #include "cad/Stitcher.hpp"
 #include "cad/TargetLength.hpp"
 #include "cad/TemporaryOutput.hpp"
-#include "cad/VolumeOptions.hpp"
+#include "cad/VolumeMesher.hpp"
 
 namespace remesh6d {
 
@@ -38,6 +38,12 @@ std::string fixed(double v, int digits = 2) {
   std::ostringstream s;
   s.setf(std::ios::fixed);
   s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+std::string general(double v) {
+  std::ostringstream s;
   s << v;
   return s.str();
 }
@@ -299,56 +305,50 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     throw std::runtime_error("'" + input + "': " + std::to_string(written.unresolved) +
                              " patch boundary nodes match no curve node (non-conforming patches)");
 
-  if (options.volume && !model.volumes.empty()) {
-    t = Clock::now();
-    setVolumeMeshingOptions(written.nodes);
-    applyGmshNumbers(options.gmshNumbers);
-    gmshCall("'" + input + "': volume meshing failed", [] { gmsh::model::mesh::generate(3); });
-    // Gmsh can print its error and return (its mesh lock left set by an
-    // earlier failure, for one): a volume without tetrahedra is a failure too.
-    for (const int volume : model.volumes) {
-      // Fresh arrays each time: Gmsh 4.8.4 takes a filled one for a preallocation.
-      std::vector<std::size_t> tets, tetNodes;
-      gmsh::model::mesh::getElementsByType(4, tets, tetNodes, volume);
-      if (tets.empty()) {
-        std::string last;
-        gmsh::logger::getLastError(last);
-        throw std::runtime_error(
-            "'" + input + "': volume meshing failed: no tetrahedra in volume " +
-            std::to_string(volume) + (last.empty() ? "" : " (" + firstLine(last) + ")"));
+  const auto writeOutput = [&] {
+    gmshCall("cannot write '" + output + "'", [&] {
+      gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+      gmsh::option::setNumber("Mesh.Binary", 0);
+      applyGmshNumbers(options.gmshNumbers);
+      gmsh::write(out.path());
+      if (lowerExtension(output) == ".msh") {
+        std::string modelName;
+        gmsh::model::getCurrent(modelName);
+        const int view = gmsh::view::add("min 6D angle");
+        std::vector<std::vector<double>> data;
+        data.reserve(written.triangleValues.size());
+        for (double v : written.triangleValues) data.push_back({v});
+        gmsh::view::addModelData(view, 0, modelName, "ElementData", written.triangleTags, data, 0.0,
+                                 1);
+        gmsh::option::setNumber("PostProcessing.SaveMesh", 0);
+        gmsh::option::setNumber("PostProcessing.SaveInterpolationMatrices", 0);
+        gmsh::view::write(view, out.path(), true);
+        gmsh::view::remove(view);
       }
-    }
-    std::vector<std::size_t> tets, tetNodes;
-    gmsh::model::mesh::getElementsByType(4, tets, tetNodes);
-    summary.tetrahedra = static_cast<long>(tets.size());
-    summary.volumeSeconds = since(t);
-    report("volume: " + std::to_string(summary.tetrahedra) + " tetrahedra (" +
-           fixed(summary.volumeSeconds) + " s)");
-  }
+    });
+  };
 
   t = Clock::now();
-  gmshCall("cannot write '" + output + "'", [&] {
-    gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
-    gmsh::option::setNumber("Mesh.Binary", 0);
-    applyGmshNumbers(options.gmshNumbers);
-    gmsh::write(out.path());
-    if (lowerExtension(output) == ".msh") {
-      std::string modelName;
-      gmsh::model::getCurrent(modelName);
-      const int view = gmsh::view::add("min 6D angle");
-      std::vector<std::vector<double>> data;
-      data.reserve(written.triangleValues.size());
-      for (double v : written.triangleValues) data.push_back({v});
-      gmsh::view::addModelData(view, 0, modelName, "ElementData", written.triangleTags, data, 0.0,
-                               1);
-      gmsh::option::setNumber("PostProcessing.SaveMesh", 0);
-      gmsh::option::setNumber("PostProcessing.SaveInterpolationMatrices", 0);
-      gmsh::view::write(view, out.path(), true);
-      gmsh::view::remove(view);
-    }
-  });
+  if (options.volume && !model.volumes.empty()) {
+    // The tetrahedra stay in the child that wrote them; only their count comes back.
+    const VolumeRun volume =
+        meshVolumesAndWrite(input, model.volumes, written.nodes, options.volumeRandomFactors,
+                            options.gmshNumbers, writeOutput);
+    summary.tetrahedra = volume.tetrahedra;
+    summary.flatTetrahedra = volume.flatTetrahedra;
+    summary.volumeRandomFactor = volume.randomFactor;
+    summary.volumeAttempts = volume.attempts;
+    summary.writeSeconds = volume.writeSeconds;
+    summary.volumeSeconds = since(t) - volume.writeSeconds;
+    report("volume: " + std::to_string(summary.tetrahedra) + " tetrahedra, " +
+           std::to_string(summary.flatTetrahedra) + " flat (" + fixed(summary.volumeSeconds) +
+           " s; Mesh.RandomFactor3D " + general(volume.randomFactor) + ", try " +
+           std::to_string(volume.attempts) + ")");
+  } else {
+    writeOutput();
+    summary.writeSeconds = since(t);
+  }
   out.commit();
-  summary.writeSeconds = since(t);
   summary.totalSeconds = since(start);
   report("write: " + output + " (" + fixed(summary.writeSeconds) + " s); total " +
          fixed(summary.totalSeconds) + " s");

@@ -31,7 +31,9 @@ struct CadRemeshOptions {
   double initialTurnDeg = kDefaultInitialTurnDeg;  // its cap per surface (CadLoader.hpp)
   int threads = 0;                                 // 0: std::thread::hardware_concurrency()
   bool volume = false;  // tetrahedra in every volume, in process, after the write-back
-  int verbosity = 0;    // of Gmsh (see GmshSession)
+  // Mesh.RandomFactor3D tried in turn for the volume; empty: VolumeMesher's ladder.
+  std::vector<double> volumeRandomFactors;
+  int verbosity = 0;  // of Gmsh (see GmshSession)
   // "-setnumber Name value": applied after our own Gmsh options, so they win.
   std::vector<std::pair<std::string, double>> gmshNumbers;
   // Called with one line per stage ("curves: 48 curves, 612 nodes, 0.01 s").
@@ -54,6 +56,9 @@ struct CadRemeshSummary {
   int points = 0, curves = 0, surfaces = 0, volumes = 0;
   long initialTriangles = 0;
   long triangles = 0, nodes = 0, tetrahedra = 0;
+  long flatTetrahedra = 0;          // of zero volume (VolumeMesher.hpp)
+  double volumeRandomFactor = 0.0;  // the Mesh.RandomFactor3D that meshed (--volume)
+  int volumeAttempts = 0;           // the tries it took (VolumeMesher.hpp)
   double minAngleDeg = 0.0, meanMinAngleDeg = 0.0;
   std::vector<CadPatchSummary> patches;  // in surface tag order
   std::vector<int> degraded;             // tags of patches below the quality asked

@@ -118,6 +118,10 @@ void writeJsonReport(const std::string& file, const std::string& path, const Run
         << "},\n  \"narrow_corners\": {\"curve_nodes_taken_off\": " << s.widenedNodes
         << ", \"rounds\": " << s.widenRounds << ", \"rounds_undone\": " << s.widenUndone
         << "},\n  \"forced_corner_triangles\": " << s.forcedCornerTriangles << ",\n";
+    if (s.cad && s.volumeAttempts > 0)
+      f << "  \"volume\": {\"tetrahedra\": " << s.tetrahedra << ", \"flat\": " << s.flatTetrahedra
+        << ", \"random_factor\": " << s.volumeRandomFactor << ", \"tries\": " << s.volumeAttempts
+        << "},\n";
     f << "  \"seconds\": {";
     for (std::size_t i = 0; i < s.phaseSeconds.size(); ++i)
       f << (i ? ", " : "") << "\"" << s.phaseSeconds[i].first << "\": " << s.phaseSeconds[i].second;

@@ -31,6 +31,11 @@ struct RunSummary {
   long forcedCornerTriangles = 0;
   std::vector<int> forcedCornerSurfaces;
   long initialTriangles = 0;
+  // CAD runs with --volume: the tetrahedra, the Mesh.RandomFactor3D that meshed
+  // them and the tries it took (0 tries: no volume meshed).
+  long tetrahedra = 0, flatTetrahedra = 0;
+  double volumeRandomFactor = 0.0;
+  int volumeAttempts = 0;
   std::vector<std::pair<std::string, double>> phaseSeconds;  // in run order
   bool qualityReached = true;
   std::vector<std::string> degraded;  // one line per patch (or surface) below the quality asked

@@ -126,6 +126,14 @@ int runCad(const CommandLine& cl) {
   s.widenRounds = r.cornerWidening.rounds;
   s.widenUndone = r.cornerWidening.undone;
   s.lengthPercentiles = false;
+  s.tetrahedra = r.tetrahedra;
+  s.flatTetrahedra = r.flatTetrahedra;
+  if (r.flatTetrahedra > 0)
+    s.warnings.push_back(std::to_string(r.flatTetrahedra) + " of " + std::to_string(r.tetrahedra) +
+                         " tetrahedra are flat (zero volume): Gmsh's boundary recovery left them "
+                         "between coplanar surface nodes, and its optimizer did not remove them");
+  s.volumeRandomFactor = r.volumeRandomFactor;
+  s.volumeAttempts = r.volumeAttempts;
   QualitySummary& q = s.quality;
   q.triangles = r.triangles;
   q.vertices = r.nodes;

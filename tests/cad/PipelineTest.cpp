@@ -15,6 +15,7 @@
 #include "cad/GmshSession.hpp"
 #include "cad/MeshReader.hpp"
 #include "cad/PatchStage.hpp"
+#include "cad/VolumeMesher.hpp"
 #include "judge/MeshJudge.hpp"
 
 using namespace remesh6d;
@@ -217,6 +218,84 @@ TEST_CASE("pipeline: physical groups and entity tags survive; --volume gives tet
   std::vector<std::size_t> tets, tetNodes;
   gmsh::model::mesh::getElementsByType(4, tets, tetNodes);
   CHECK(tets.size() == static_cast<std::size_t>(s.tetrahedra));
+  CHECK(s.flatTetrahedra == 0);
+}
+
+TEST_CASE("pipeline: a tetrahedron is flat when its corners are coplanar, to rounding") {
+  const Vec3 a(100, 200, 300), b(101, 200, 300), c(100, 201, 300);
+  CHECK(isFlatTetrahedron(a, b, c, Vec3(101, 201, 300)));
+  CHECK(isFlatTetrahedron(a, b, c, Vec3(100.5, 200.5, 300 + 1e-14)));
+  CHECK_FALSE(isFlatTetrahedron(a, b, c, Vec3(100.3, 200.3, 300.001)));  // a sliver, not flat
+  CHECK_FALSE(isFlatTetrahedron(a, b, c, Vec3(100, 200, 301)));
+}
+
+// Gmsh's boundary recovery fails on our pump_carter mesh at Mesh.RandomFactor3D
+// 1e-8 and meshes it at 1e-7 (measured with Gmsh 4.8.4, --relative-size 0.05):
+// the second try, in a new child process, has to mesh although the first left
+// Gmsh's mesh lock set. The flat tetrahedra counted are those in the output.
+TEST_CASE("pipeline: --volume tries the next random factor when Gmsh fails") {
+  const fs::path dir = test::scratchDir("pipeline_volume_ladder");
+  const std::string input = std::string(REMESH6D_CAD_INPUTS) + "/pump_carter.stp";
+  const std::string out = (dir / "pump_carter.msh").string();
+  GmshSession session(0);
+  CadRemeshOptions options = coarse(0.05, 2);
+  options.volume = true;
+  options.volumeRandomFactors = {1e-8, 1e-7};
+  // Gmsh's optimizer is 50 s of the 60 s of that volume, and the tries fail or
+  // succeed before it.
+  options.gmshNumbers = {{"Mesh.Optimize", 0}};
+  const CadRemeshSummary s = remeshCadFile(input, out, options);
+  CHECK(s.volumeAttempts == 2);
+  CHECK(s.volumeRandomFactor == 1e-7);
+  gmsh::open(out);
+  std::vector<int> volumes;
+  for (const auto& [dim, tag] : [] {
+         gmsh::vectorpair v;
+         gmsh::model::getEntities(v, 3);
+         return v;
+       }())
+    volumes.push_back(tag);
+  REQUIRE_FALSE(volumes.empty());
+  std::vector<std::size_t> nodeTags;
+  std::vector<double> xyz, parametric;
+  gmsh::model::mesh::getNodes(nodeTags, xyz, parametric, -1, -1, true, false);
+  std::map<std::size_t, Vec3> at;
+  for (std::size_t i = 0; i < nodeTags.size(); ++i)
+    at[nodeTags[i]] = Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+  long total = 0, flat = 0;
+  for (const int volume : volumes) {
+    std::vector<std::size_t> tets, tetNodes;
+    gmsh::model::mesh::getElementsByType(4, tets, tetNodes, volume);
+    CHECK_MESSAGE(!tets.empty(), "volume " << volume);
+    total += static_cast<long>(tets.size());
+    for (std::size_t k = 0; k < tetNodes.size(); k += 4) {
+      if (isFlatTetrahedron(at[tetNodes[k]], at[tetNodes[k + 1]], at[tetNodes[k + 2]],
+                            at[tetNodes[k + 3]]))
+        ++flat;
+    }
+  }
+  CHECK(total == s.tetrahedra);
+  CHECK(flat == s.flatTetrahedra);
+}
+
+TEST_CASE("pipeline: --volume that no random factor meshes fails with one line and no output") {
+  const fs::path dir = test::scratchDir("pipeline_volume_fails");
+  // Its hinge plates touch the body face to face without being glued: Gmsh's
+  // own volume mesh of the model fails too.
+  const std::string input = std::string(REMESH6D_CAD_INPUTS) + "/fridge_opened.brep";
+  GmshSession session(0);
+  CadRemeshOptions options = coarse(0.05, 2);
+  options.volume = true;
+  options.volumeRandomFactors = {1e-5};
+  std::string message;
+  try {
+    remeshCadFile(input, (dir / "fridge.msh").string(), options);
+  } catch (const std::runtime_error& e) {
+    message = e.what();
+  }
+  CHECK(message.find("'" + input + "': volume meshing failed (Mesh.RandomFactor3D 1e-05: ") == 0);
+  CHECK(message.find('\n') == std::string::npos);
+  CHECK(fs::is_empty(dir));
 }
 
 TEST_CASE("pipeline: bad options and bad input leave no output") {

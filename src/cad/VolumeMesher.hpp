@@ -1,0 +1,40 @@
+// --volume: Gmsh's 3D mesher on our surface mesh, tried in a child process per
+// Mesh.RandomFactor3D of a short ladder (ChildAttempts.hpp says why a child),
+// the child that succeeds writing the output.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geometry/Vec.hpp"
+
+namespace remesh6d {
+
+struct VolumeRun {
+  long tetrahedra = 0;
+  long flatTetrahedra = 0;    // of zero volume, to rounding (VolumeMesher.cpp)
+  double randomFactor = 0.0;  // the Mesh.RandomFactor3D that meshed
+  int attempts = 0;           // children started, the successful one included
+  double writeSeconds = 0.0;  // of the output, inside the successful child
+};
+
+// Four corners in one plane, to rounding: a tetrahedron of zero volume.
+bool isFlatTetrahedron(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+// The Mesh.RandomFactor3D tried in turn when none is given (VolumeMesher.cpp says why).
+std::vector<double> defaultVolumeRandomFactors();
+
+// Meshes every volume of `volumes` with tetrahedra and then calls `write` (in the
+// same child), trying `factors` in turn (empty: the default ladder).
+// `surfaceNodes` sizes Gmsh's Delaunay budget; `gmshNumbers` are the user's
+// -setnumber values, applied after ours (a Mesh.RandomFactor3D among them
+// replaces the ladder). Throws std::runtime_error naming `input` when no factor
+// meshes every volume, with the reason of each try.
+VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& volumes,
+                              long surfaceNodes, std::vector<double> factors,
+                              const std::vector<std::pair<std::string, double>>& gmshNumbers,
+                              const std::function<void()>& write);
+
+}  // namespace remesh6d
