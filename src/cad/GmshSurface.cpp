@@ -440,6 +440,18 @@ bool GmshSurface::inside(const Vec2& uv) const {
   return in;
 }
 
+bool GmshSurface::insideByGmsh(const Vec2& uv) const {
+  if (exactCrossingsLeft_.load(std::memory_order_relaxed) <= 0 ||
+      exactCrossingsLeft_.fetch_sub(1, std::memory_order_relaxed) <= 0)
+    return false;
+  counters_->exactCrossings.fetch_add(1, std::memory_order_relaxed);
+  Buffers& b = buffers();
+  const Vec2 w = wrap(uv);
+  b.uv[0] = w.x();
+  b.uv[1] = w.y();
+  return gmsh::model::isInside(2, tag_, b.uv) > 0;
+}
+
 void GmshSurface::value(const Vec2& uv, Local& e) const {
   Buffers& b = buffers();
   b.uv[0] = uv.x();
@@ -729,16 +741,21 @@ SurfacePoint GmshSurface::closestPoint(const Vec3& p, const Vec2* hint) const {
   const bool nearTrim = c < 0 || cells_[c].load(std::memory_order_relaxed) == 3;
   const bool check = nearTrim ? crossesTrim(start, end) != 0 : true;
   if (check && !inside(uv) && inside(start)) {
-    counters_->trimmed.fetch_add(1, std::memory_order_relaxed);
     Vec2 in = start, out = end;
     for (int i = 0; i < 12; ++i) {
       const Vec2 mid = 0.5 * (in + out);
       (inside(mid) ? in : out) = mid;
     }
-    uv = wrap(in);
-    SurfacePoint pulled = evaluate(uv);
-    pulled.trimmed = true;
-    return pulled;
+    SurfacePoint pulled = evaluate(wrap(in));
+    // A pull-back that moves the point farther than the projection is from p
+    // is where the sampled test's coarseness shows (decideTrimCrossingsExactly).
+    const bool doubtful = nearTrim && (pulled.x - e.x).norm() > (e.x - p).norm();
+    if (!(doubtful && insideByGmsh(uv))) {
+      counters_->trimmed.fetch_add(1, std::memory_order_relaxed);
+      uv = wrap(in);
+      pulled.trimmed = true;
+      return pulled;
+    }
   }
   SurfacePoint q = pointFrom(e);
   // On a trim curve up to roundoff: the midpoint of two vertices of a straight

@@ -124,6 +124,7 @@ CadReference::CadReference(const std::string& path, double sampleSize, int threa
     auto patch = std::make_unique<Patch>();
     patch->data = &p;
     patch->surface = gmshCall(context, [&] { return std::make_unique<GmshSurface>(p); });
+    patch->surface->decideTrimCrossingsExactly();
     for (const auto& n : p.nodes) {
       patch->points.push_back(n.x);
       patch->box.extend(n.x);

@@ -341,6 +341,19 @@ TEST_CASE(
   CHECK(cad.closestPointFacing(c, Vec3(-1, 0, 0)).n.x() == doctest::Approx(-1.0));
 }
 
+TEST_CASE("judge/cad: a point next to a folded corner is judged by the face it is next to") {
+  // capot.brep's surface 15 folds at a CAD point (Su and Sv 1.2 degrees from
+  // parallel): its sampled trim curves are coarse there in uv, and put this
+  // point's projection, 0.0022 from the face, past a trim curve. Pulled back
+  // into the face it was 0.25 away (session 16's judge), then 0.16 to the
+  // face's nearest boundary curve; Gmsh's isInside puts it on the face.
+  GmshSession session(0);
+  const CadReference cad(std::string(REMESH6D_CAD_INPUTS) + "/capot.brep");
+  const Vec3 p(387.3235169, -726.9281066, 756.6744667);
+  const SurfacePoint q = cad.closestPointFacing(p, Vec3::Zero());
+  CHECK((q.x - p).norm() < 0.003);
+}
+
 TEST_CASE("judge/cad: stats --view-output gives the remesher's own min 6D angle view") {
   // cube_cylinder has sharp curves: the triangles there show whether each corner
   // is lifted with its own patch's normal, as the remesher does.
