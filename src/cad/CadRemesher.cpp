@@ -42,12 +42,6 @@ std::string fixed(double v, int digits = 2) {
   return s.str();
 }
 
-std::string general(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 CadRemeshSummary remeshCadFile(const std::string& input, const std::string& output,
@@ -342,8 +336,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     summary.volumeSeconds = since(t) - volume.writeSeconds;
     report("volume: " + std::to_string(summary.tetrahedra) + " tetrahedra, " +
            std::to_string(summary.flatTetrahedra) + " flat (" + fixed(summary.volumeSeconds) +
-           " s; Mesh.RandomFactor3D " + general(volume.randomFactor) + ", try " +
-           std::to_string(volume.attempts) + ")");
+           " s; " + volume.how + ")");
   } else {
     writeOutput();
     summary.writeSeconds = since(t);

@@ -40,7 +40,8 @@ constexpr double kInsertionsFloor = 10000.0;
 // trim test fix pump_carter failed at 1e-8 and 5e-8 and block.stp at 2e-8,
 // while 1e-7 meshed every closed model of cad_inputs. Hence a ladder, tried in
 // turn. It starts at 1e-7, not at 1e-8: block.stp's volume at 0.05 took 376 s
-// at 1e-8 against 205 s at 1e-7. The larger factors are for meshes where 1e-7
+// at 1e-8 against 305 s at 1e-7 (session 17, another job on the other core),
+// and pump_carter fails at 1e-8. The larger factors are for meshes where 1e-7
 // fails; Gmsh perturbs only its own copy of the points, and the surface nodes
 // come back unmoved (compared on pump_carter at 1e-8).
 constexpr double kRandomFactors[] = {1e-7, 1e-6, 1e-5};
@@ -149,6 +150,8 @@ VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& 
               &run.writeSeconds);
   run.randomFactor = tried.value;
   run.attempts = static_cast<int>(tried.failed.size()) + 1;
+  run.how = std::string(kRandomFactorOption) + " " + scientific(run.randomFactor) + ", try " +
+            std::to_string(run.attempts);
   return run;
 }
 

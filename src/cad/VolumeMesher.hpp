@@ -18,6 +18,7 @@ struct VolumeRun {
   double randomFactor = 0.0;  // the Mesh.RandomFactor3D that meshed
   int attempts = 0;           // children started, the successful one included
   double writeSeconds = 0.0;  // of the output, inside the successful child
+  std::string how;            // "Mesh.RandomFactor3D 1e-07, try 1", for the progress line
 };
 
 // Four corners in one plane, to rounding: a tetrahedron of zero volume.
