@@ -1,6 +1,7 @@
 // The CAD pipeline: load -> Gmsh's initial mesh -> extract -> curve stage ->
 // patch stage (parallel, deterministic) -> stitch back on the model's own
-// entities -> write (.msh with the "min 6D angle" view) [-> tetrahedra].
+// entities -> [tetrahedra, in a child process that then writes] -> write (.msh
+// with the "min 6D angle" view).
 #pragma once
 
 #include <functional>
@@ -30,7 +31,7 @@ struct CadRemeshOptions {
   double initialSize = 0.0;                        // Gmsh's initial mesh size; <= 0: diagonal / 20
   double initialTurnDeg = kDefaultInitialTurnDeg;  // its cap per surface (CadLoader.hpp)
   int threads = 0;                                 // 0: std::thread::hardware_concurrency()
-  bool volume = false;  // tetrahedra in every volume, in process, after the write-back
+  bool volume = false;  // tetrahedra in every volume after the write-back (VolumeMesher)
   // Mesh.RandomFactor3D tried in turn for the volume; empty: VolumeMesher's ladder.
   std::vector<double> volumeRandomFactors;
   int verbosity = 0;  // of Gmsh (see GmshSession)

@@ -294,10 +294,11 @@ GmshSurface::~GmshSurface() {
     std::fprintf(
         stderr,
         "surface %d: %ld queries, %ld iterations, %ld Newton failures, %ld isInside calls, "
-        "%ld parity tests, %ld trimmed, %ld across a pole\n",
+        "%ld parity tests, %ld trimmed, %ld across a pole, %ld exact crossings\n",
         tag_, counters_->queries.load(), counters_->iterations.load(),
         counters_->newtonFailures.load(), counters_->insideCalls.load(),
-        counters_->parityTests.load(), counters_->trimmed.load(), counters_->acrossPole.load());
+        counters_->parityTests.load(), counters_->trimmed.load(), counters_->acrossPole.load(),
+        counters_->exactCrossings.load());
 }
 
 int GmshSurface::cellOf(const Vec2& uvIn) const {
