@@ -21,6 +21,7 @@
 #include "cad/PatchClearance.hpp"
 #include "cad/PatchStage.hpp"
 #include "cad/Stitcher.hpp"
+#include "cad/SurfaceFlips.hpp"
 #include "cad/TargetLength.hpp"
 #include "cad/TemporaryOutput.hpp"
 #include "cad/VolumeMesher.hpp"
@@ -40,6 +41,67 @@ std::string fixed(double v, int digits = 2) {
   s.precision(digits);
   s << v;
   return s.str();
+}
+
+// A patch's plain data for the write-back, and its quality against the quality
+// asked: after the patch stage, and again after the flips of the volume's mend.
+void collectPatch(PatchJob& job, const RemeshOptions& used, const RemeshStats& stats, long kept,
+                  StitchPatch& sp, CadPatchSummary& ps) {
+  TriMesh& mesh = job.mesh();
+  sp = StitchPatch{};
+  sp.tag = job.patch().tag;
+  std::vector<long> index(static_cast<std::size_t>(mesh.vertexSlots()), 0);
+  for (TriMesh::Index v = 0; v < mesh.vertexSlots(); ++v) {
+    if (!mesh.vertexAlive(v)) continue;
+    if (mesh.isLocked(v)) {
+      index[static_cast<std::size_t>(v)] = -static_cast<long>(sp.boundaryX.size()) - 1;
+      sp.boundaryX.push_back(mesh.position(v));
+    } else {
+      index[static_cast<std::size_t>(v)] = static_cast<long>(sp.interiorX.size());
+      sp.interiorX.push_back(mesh.position(v));
+      sp.interiorUV.push_back(mesh.vertex(v).uv);
+    }
+  }
+  for (TriMesh::Index f = 0; f < mesh.faceSlots(); ++f) {
+    if (!mesh.faceAlive(f)) continue;
+    const auto c = mesh.faceVertices(f);
+    sp.triangles.push_back({index[static_cast<std::size_t>(c[0])],
+                            index[static_cast<std::size_t>(c[1])],
+                            index[static_cast<std::size_t>(c[2])]});
+  }
+  ps.tag = sp.tag;
+  ps.stats = stats;
+  // A patch counts once, whether the corner repair remeshed it again or not.
+  ps.stats.foldRetries = std::min<std::int64_t>(1, ps.stats.foldRetries);
+  ps.curveNodesKept = kept;
+  ps.quality = gmshCall("surface " + std::to_string(sp.tag), [&] {
+    // badTriangles queries the CAD curves at the patch's corners.
+    ps.bad = job.badTriangles(used);
+    return summarizeQuality(mesh, used.normalWeight(), used.targetLength, &job.surface(),
+                            used.inversionAngleDeg, &sp.faceValues);  // the written view
+  });
+  ps.qualityReached =
+      qualityReached(ps.quality, sp.faceValues, used.minAngleDeg, ps.bad.atSharpCorners);
+  ps.goodFraction = goodShare(sp.faceValues, used.minAngleDeg, ps.bad.atSharpCorners);
+}
+
+// The model's triangles, angles and patches below the quality asked, from its patches'.
+void addUpPatches(CadRemeshSummary& summary) {
+  double angleSum = 0.0;
+  summary.minAngleDeg = 180.0;
+  summary.triangles = 0;
+  summary.stats = RemeshStats{};
+  summary.degraded.clear();
+  for (const CadPatchSummary& ps : summary.patches) {
+    summary.stats += ps.stats;
+    summary.triangles += ps.quality.triangles;
+    angleSum += ps.quality.meanMinAngleDeg * static_cast<double>(ps.quality.triangles);
+    if (ps.quality.triangles > 0)
+      summary.minAngleDeg = std::min(summary.minAngleDeg, ps.quality.minAngleDeg);
+    if (!ps.qualityReached) summary.degraded.push_back(ps.tag);
+  }
+  summary.meanMinAngleDeg =
+      summary.triangles ? angleSum / static_cast<double>(summary.triangles) : 0.0;
 }
 
 }  // namespace
@@ -222,57 +284,9 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
   std::vector<StitchPatch> stitched(jobs.size());
   summary.patches.resize(jobs.size());
   parallelFor(jobs.size(), threads, [&](std::size_t i) {
-    TriMesh& mesh = jobs[i]->mesh();
-    StitchPatch& sp = stitched[i];
-    sp.tag = jobs[i]->patch().tag;
-    std::vector<long> index(static_cast<std::size_t>(mesh.vertexSlots()), 0);
-    for (TriMesh::Index v = 0; v < mesh.vertexSlots(); ++v) {
-      if (!mesh.vertexAlive(v)) continue;
-      if (mesh.isLocked(v)) {
-        index[static_cast<std::size_t>(v)] = -static_cast<long>(sp.boundaryX.size()) - 1;
-        sp.boundaryX.push_back(mesh.position(v));
-      } else {
-        index[static_cast<std::size_t>(v)] = static_cast<long>(sp.interiorX.size());
-        sp.interiorX.push_back(mesh.position(v));
-        sp.interiorUV.push_back(mesh.vertex(v).uv);
-      }
-    }
-    for (TriMesh::Index f = 0; f < mesh.faceSlots(); ++f) {
-      if (!mesh.faceAlive(f)) continue;
-      const auto c = mesh.faceVertices(f);
-      sp.triangles.push_back({index[static_cast<std::size_t>(c[0])],
-                              index[static_cast<std::size_t>(c[1])],
-                              index[static_cast<std::size_t>(c[2])]});
-    }
-    CadPatchSummary& ps = summary.patches[i];
-    ps.tag = sp.tag;
-    ps.stats = stats[i];
-    // A patch counts once, whether the corner repair remeshed it again or not.
-    ps.stats.foldRetries = std::min<std::int64_t>(1, ps.stats.foldRetries);
-    ps.curveNodesKept = kept[i];
-    ps.quality = gmshCall("surface " + std::to_string(sp.tag), [&] {
-      // badTriangles queries the CAD curves at the patch's corners.
-      ps.bad = jobs[i]->badTriangles(used);
-      return summarizeQuality(mesh, used.normalWeight(), used.targetLength, &jobs[i]->surface(),
-                              used.inversionAngleDeg, &sp.faceValues);  // the written view
-    });
-    ps.qualityReached =
-        qualityReached(ps.quality, sp.faceValues, used.minAngleDeg, ps.bad.atSharpCorners);
-    ps.goodFraction = goodShare(sp.faceValues, used.minAngleDeg, ps.bad.atSharpCorners);
+    collectPatch(*jobs[i], used, stats[i], kept[i], stitched[i], summary.patches[i]);
   });
-  double angleSum = 0.0;
-  summary.minAngleDeg = 180.0;
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    const CadPatchSummary& ps = summary.patches[i];
-    summary.stats += ps.stats;
-    summary.triangles += ps.quality.triangles;
-    angleSum += ps.quality.meanMinAngleDeg * static_cast<double>(ps.quality.triangles);
-    if (ps.quality.triangles > 0)
-      summary.minAngleDeg = std::min(summary.minAngleDeg, ps.quality.minAngleDeg);
-    if (!ps.qualityReached) summary.degraded.push_back(ps.tag);
-  }
-  summary.meanMinAngleDeg =
-      summary.triangles ? angleSum / static_cast<double>(summary.triangles) : 0.0;
+  addUpPatches(summary);
   report("patches: " + std::to_string(jobs.size()) + " surfaces, " +
          std::to_string(summary.triangles) + " triangles, smallest / mean 6D angle " +
          fixed(summary.minAngleDeg, 1) + " / " + fixed(summary.meanMinAngleDeg, 1) + " deg, " +
@@ -309,11 +323,11 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
         std::string modelName;
         gmsh::model::getCurrent(modelName);
         const int view = gmsh::view::add("min 6D angle");
+        const TriangleValues values = valuesOnModelTriangles(stitched);
         std::vector<std::vector<double>> data;
-        data.reserve(written.triangleValues.size());
-        for (double v : written.triangleValues) data.push_back({v});
-        gmsh::view::addModelData(view, 0, modelName, "ElementData", written.triangleTags, data, 0.0,
-                                 1);
+        data.reserve(values.values.size());
+        for (double v : values.values) data.push_back({v});
+        gmsh::view::addModelData(view, 0, modelName, "ElementData", values.tags, data, 0.0, 1);
         gmsh::option::setNumber("PostProcessing.SaveMesh", 0);
         gmsh::option::setNumber("PostProcessing.SaveInterpolationMatrices", 0);
         gmsh::view::write(view, out.path(), true);
@@ -322,20 +336,47 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     });
   };
 
+  // The volume's mend of flat tetrahedra on planes: flips in our patch meshes,
+  // in the child that meshed (which writes) and then the same in the parent, so
+  // that the report is of the mesh written.
+  std::vector<TriMesh*> meshes;
+  std::vector<int> tags;
+  for (const auto& job : jobs) {
+    meshes.push_back(&job->mesh());
+    tags.push_back(job->patch().tag);
+  }
+  const PlaneEdgeFlipper flipUnderFlatTetrahedra = [&](const std::vector<PlaneEdgeFlip>& edges) {
+    std::vector<char> touched;
+    const std::vector<char> flipped = flipEdgesAt(meshes, tags, edges, touched);
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+      if (touched[i])
+        collectPatch(*jobs[i], used, stats[i], kept[i], stitched[i], summary.patches[i]);
+    addUpPatches(summary);
+    return flipped;
+  };
+
   t = Clock::now();
   if (options.volume && !model.volumes.empty()) {
     // The tetrahedra stay in the child that wrote them; only their count comes back.
     const VolumeRun volume =
         meshVolumesAndWrite(input, model.volumes, written.nodes, options.volumeRandomFactors,
-                            options.gmshNumbers, writeOutput);
+                            options.gmshNumbers, flipUnderFlatTetrahedra, writeOutput);
+    if (!volume.flipped.empty()) {
+      const std::vector<char> again = flipUnderFlatTetrahedra(volume.flipped);
+      if (std::count(again.begin(), again.end(), 1) != static_cast<long>(again.size()))
+        throw std::logic_error("the volume's surface flips did not repeat in the parent");
+    }
     summary.tetrahedra = volume.tetrahedra;
     summary.flatTetrahedra = volume.flatTetrahedra;
+    summary.mendedTetrahedra = volume.mendedTetrahedra;
     summary.volumeRandomFactor = volume.randomFactor;
     summary.volumeAttempts = volume.attempts;
     summary.writeSeconds = volume.writeSeconds;
     summary.volumeSeconds = since(t) - volume.writeSeconds;
     report("volume: " + std::to_string(summary.tetrahedra) + " tetrahedra, " +
-           std::to_string(summary.flatTetrahedra) + " flat (" + fixed(summary.volumeSeconds) +
+           std::to_string(summary.flatTetrahedra) + " flat, " +
+           std::to_string(summary.mendedTetrahedra) + " flat ones removed by flipping " +
+           std::to_string(volume.flipped.size()) + " plane edges (" + fixed(summary.volumeSeconds) +
            " s; " + volume.how + ")");
   } else {
     writeOutput();

@@ -57,7 +57,8 @@ struct CadRemeshSummary {
   int points = 0, curves = 0, surfaces = 0, volumes = 0;
   long initialTriangles = 0;
   long triangles = 0, nodes = 0, tetrahedra = 0;
-  long flatTetrahedra = 0;          // of zero volume (VolumeMesher.hpp)
+  long flatTetrahedra = 0;          // of zero volume, left in the output (VolumeMesher.hpp)
+  long mendedTetrahedra = 0;        // flat ones removed by a flip of the plane edge under them
   double volumeRandomFactor = 0.0;  // the Mesh.RandomFactor3D that meshed (--volume)
   int volumeAttempts = 0;           // the tries it took (VolumeMesher.hpp)
   double minAngleDeg = 0.0, meanMinAngleDeg = 0.0;

@@ -2,7 +2,11 @@
 
 #include <gmsh.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <map>
+#include <unordered_map>
 
 namespace remesh6d {
 
@@ -12,6 +16,27 @@ using Key = std::array<double, 3>;
 Key key(const Vec3& x) {
   return {x.x(), x.y(), x.z()};
 }
+
+// A triangle by its corners' positions, bit for bit, in a fixed order.
+using Corners = std::array<Key, 3>;
+Corners cornersOf(Key a, Key b, Key c) {
+  Corners k{a, b, c};
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+struct CornersHash {
+  std::size_t operator()(const Corners& k) const {
+    std::size_t h = 0;
+    for (const Key& x : k)
+      for (double v : x) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &v, sizeof bits);
+        h = (h ^ bits) * 0x100000001B3ull;
+      }
+    return h;
+  }
+};
 
 }  // namespace
 
@@ -99,13 +124,48 @@ StitchResult stitch(const CadModelData& model, const CurveTargets& targets,
         connectivity.push_back(c >= 0 ? inner[static_cast<std::size_t>(c)]
                                       : boundary[static_cast<std::size_t>(-c - 1)]);
       elements.push_back(nextElement++);
-      result.triangleTags.push_back(elements.back());
-      result.triangleValues.push_back(sp.faceValues[f]);
     }
     gmsh::model::mesh::addElementsByType(sp.tag, 2, elements, connectivity);
   }
   result.nodes = static_cast<long>(nextNode - 1);
   return result;
+}
+
+TriangleValues valuesOnModelTriangles(const std::vector<StitchPatch>& patches) {
+  std::unordered_map<Corners, double, CornersHash> byCorners;
+  for (const StitchPatch& sp : patches) {
+    const auto at = [&](long c) {
+      return key(c >= 0 ? sp.interiorX[static_cast<std::size_t>(c)]
+                        : sp.boundaryX[static_cast<std::size_t>(-c - 1)]);
+    };
+    for (std::size_t f = 0; f < sp.triangles.size(); ++f) {
+      const auto& t = sp.triangles[f];
+      byCorners.emplace(cornersOf(at(t[0]), at(t[1]), at(t[2])), sp.faceValues[f]);
+    }
+  }
+  std::vector<std::size_t> nodeTags;
+  std::vector<double> xyz, parametric;
+  gmsh::model::mesh::getNodes(nodeTags, xyz, parametric, -1, -1, true, false);
+  std::unordered_map<std::size_t, Key> position;
+  position.reserve(nodeTags.size());
+  for (std::size_t i = 0; i < nodeTags.size(); ++i)
+    position.emplace(nodeTags[i], Key{xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]});
+
+  TriangleValues out;
+  gmsh::vectorpair surfaces;
+  gmsh::model::getEntities(surfaces, 2);
+  for (const auto& [dim, tag] : surfaces) {
+    // Fresh arrays each time: Gmsh 4.8.4 takes a filled one for a preallocation.
+    std::vector<std::size_t> elements, nodes;
+    gmsh::model::mesh::getElementsByType(2, elements, nodes, tag);
+    for (std::size_t k = 0; k < elements.size(); ++k) {
+      const auto it = byCorners.find(cornersOf(
+          position.at(nodes[3 * k]), position.at(nodes[3 * k + 1]), position.at(nodes[3 * k + 2])));
+      out.tags.push_back(elements[k]);
+      out.values.push_back(it != byCorners.end() ? it->second : std::nan(""));
+    }
+  }
+  return out;
 }
 
 }  // namespace remesh6d

@@ -25,8 +25,6 @@ struct StitchPatch {
 };
 
 struct StitchResult {
-  std::vector<std::size_t> triangleTags;  // element tags of all triangles, patch order
-  std::vector<double> triangleValues;
   long nodes = 0;
   long unresolved = 0;  // boundary corners matching no curve node (should be 0)
 };
@@ -35,5 +33,17 @@ struct StitchResult {
 // and patches back. Node and element tags are assigned in entity order.
 StitchResult stitch(const CadModelData& model, const CurveTargets& targets,
                     const std::vector<StitchPatch>& patches);
+
+// The patches' per-triangle values (faceValues) on the triangles the current
+// model has, found by their corners' positions: element tags in the model's
+// surface order and their values. Gmsh's generate(3) renumbers the surface's
+// nodes and elements (cube_cylinder.step: 828 of 838 triangles change tag), so
+// the tags the write-back gave are no guide after it. A triangle that matches
+// none gets NaN.
+struct TriangleValues {
+  std::vector<std::size_t> tags;
+  std::vector<double> values;
+};
+TriangleValues valuesOnModelTriangles(const std::vector<StitchPatch>& patches);
 
 }  // namespace remesh6d

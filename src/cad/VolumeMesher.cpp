@@ -6,10 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <unordered_map>
+#include <sstream>
 
 #include "cad/CadLoader.hpp"
 #include "cad/ChildAttempts.hpp"
+#include "cad/FlatTetrahedra.hpp"
 #include "cad/GmshSession.hpp"
 #include "geometry/Vec.hpp"
 
@@ -54,58 +55,7 @@ std::string scientific(double v) {
   return text;
 }
 
-struct TetrahedraCount {
-  long total = 0, flat = 0;
-};
-
-// Every volume has tetrahedra: Gmsh can print its error and return without
-// throwing, and a volume left empty is a failure too. Counts the flat ones,
-// which Gmsh's optimizer leaves where boundary recovery put them between
-// coplanar surface nodes (docs/cad_models.md, *Session 17*).
-TetrahedraCount countTetrahedra(const std::vector<int>& volumes) {
-  std::vector<std::size_t> nodeTags;
-  std::vector<double> xyz, parametric;
-  gmsh::model::mesh::getNodes(nodeTags, xyz, parametric, -1, -1, true, false);
-  std::unordered_map<std::size_t, std::size_t> index;
-  index.reserve(nodeTags.size());
-  for (std::size_t i = 0; i < nodeTags.size(); ++i) index.emplace(nodeTags[i], i);
-  const auto at = [&](std::size_t tag) {
-    const std::size_t i = index.at(tag);
-    return Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-  };
-
-  TetrahedraCount count;
-  for (const int volume : volumes) {
-    // Fresh arrays each time: Gmsh 4.8.4 takes a filled one for a preallocation.
-    std::vector<std::size_t> tets, tetNodes;
-    gmsh::model::mesh::getElementsByType(4, tets, tetNodes, volume);
-    if (tets.empty()) {
-      std::string last;
-      gmsh::logger::getLastError(last);
-      throw std::runtime_error("no tetrahedra in volume " + std::to_string(volume) +
-                               (last.empty() ? "" : " (" + firstLine(last) + ")"));
-    }
-    count.total += static_cast<long>(tets.size());
-    for (std::size_t k = 0; k + 3 < tetNodes.size(); k += 4) {
-      if (isFlatTetrahedron(at(tetNodes[k]), at(tetNodes[k + 1]), at(tetNodes[k + 2]),
-                            at(tetNodes[k + 3])))
-        ++count.flat;
-    }
-  }
-  return count;
-}
-
 }  // namespace
-
-bool isFlatTetrahedron(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  // Below this times its longest edge cubed (0.118 for the regular tetrahedron),
-  // a volume is rounding.
-  constexpr double kFlatVolume = 1e-12;
-  const double longest = std::max({(b - a).norm(), (c - a).norm(), (d - a).norm(), (c - b).norm(),
-                                   (d - b).norm(), (d - c).norm()});
-  return std::abs((b - a).cross(c - a).dot(d - a)) / 6.0 <=
-         kFlatVolume * longest * longest * longest;
-}
 
 std::vector<double> defaultVolumeRandomFactors() {
   return {std::begin(kRandomFactors), std::end(kRandomFactors)};
@@ -113,7 +63,8 @@ std::vector<double> defaultVolumeRandomFactors() {
 
 VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& volumes,
                               long surfaceNodes, std::vector<double> factors,
-                              const GmshNumbers& gmshNumbers, const std::function<void()>& write) {
+                              const GmshNumbers& gmshNumbers, const PlaneEdgeFlipper& flip,
+                              const std::function<void()>& write) {
   if (factors.empty()) factors = defaultVolumeRandomFactors();
   for (const auto& [name, value] : gmshNumbers)
     if (name == kRandomFactorOption) factors = {value};
@@ -125,7 +76,7 @@ VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& 
     gmsh::option::setNumber(kRandomFactorOption, factor);
     applyGmshNumbers(gmshNumbers);
     gmshCall("Gmsh", [] { gmsh::model::mesh::generate(3); });
-    const TetrahedraCount tetrahedra = countTetrahedra(volumes);
+    const TetrahedraCount tetrahedra = countAndMendFlatTetrahedra(volumes, flip);
     const auto start = std::chrono::steady_clock::now();
     try {
       write();
@@ -134,8 +85,14 @@ VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& 
     }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return std::to_string(tetrahedra.total) + " " + std::to_string(tetrahedra.flat) + " " +
-           std::to_string(seconds);
+    std::ostringstream result;
+    result << tetrahedra.total << ' ' << tetrahedra.flat << ' ' << tetrahedra.mended << ' '
+           << seconds;
+    result.precision(17);  // positions bit for bit: the parent finds its edges by them
+    for (const PlaneEdgeFlip& f : tetrahedra.flipped)
+      result << ' ' << f.surface << ' ' << f.a.x() << ' ' << f.a.y() << ' ' << f.a.z() << ' '
+             << f.b.x() << ' ' << f.b.y() << ' ' << f.b.z();
+    return result.str();
   });
 
   if (!tried.succeeded) {
@@ -146,8 +103,11 @@ VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& 
     throw std::runtime_error("'" + input + "': volume meshing failed (" + reasons + ")");
   }
   VolumeRun run;
-  std::sscanf(tried.result.c_str(), "%ld %ld %lf", &run.tetrahedra, &run.flatTetrahedra,
-              &run.writeSeconds);
+  std::istringstream result(tried.result);
+  result >> run.tetrahedra >> run.flatTetrahedra >> run.mendedTetrahedra >> run.writeSeconds;
+  PlaneEdgeFlip f;
+  while (result >> f.surface >> f.a.x() >> f.a.y() >> f.a.z() >> f.b.x() >> f.b.y() >> f.b.z())
+    run.flipped.push_back(f);
   run.randomFactor = tried.value;
   run.attempts = static_cast<int>(tried.failed.size()) + 1;
   run.how = std::string(kRandomFactorOption) + " " + scientific(run.randomFactor) + ", try " +

@@ -120,6 +120,7 @@ void writeJsonReport(const std::string& file, const std::string& path, const Run
         << "},\n  \"forced_corner_triangles\": " << s.forcedCornerTriangles << ",\n";
     if (s.cad && s.volumeAttempts > 0)
       f << "  \"volume\": {\"tetrahedra\": " << s.tetrahedra << ", \"flat\": " << s.flatTetrahedra
+        << ", \"flat_removed\": " << s.mendedTetrahedra
         << ", \"random_factor\": " << s.volumeRandomFactor << ", \"tries\": " << s.volumeAttempts
         << "},\n";
     f << "  \"seconds\": {";

@@ -33,7 +33,7 @@ struct RunSummary {
   long initialTriangles = 0;
   // CAD runs with --volume: the tetrahedra, the Mesh.RandomFactor3D that meshed
   // them and the tries it took (0 tries: no volume meshed).
-  long tetrahedra = 0, flatTetrahedra = 0;
+  long tetrahedra = 0, flatTetrahedra = 0, mendedTetrahedra = 0;
   double volumeRandomFactor = 0.0;
   int volumeAttempts = 0;
   std::vector<std::pair<std::string, double>> phaseSeconds;  // in run order

@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include "CadTestUtil.hpp"
 #include "cad/CadRemesher.hpp"
 #include "cad/GmshSession.hpp"
 #include "cad/MeshReader.hpp"
@@ -59,17 +60,10 @@ ViewValues readView(const std::string& path) {
   std::string name;
   gmsh::option::getString("View[0].Name", name);
   CHECK(name == "min 6D angle");
-  std::string type;
-  std::vector<std::size_t> tags;
-  std::vector<std::vector<double>> data;
-  double time = 0.0;
-  int components = 0;
-  gmsh::view::getModelData(views[0], 0, type, tags, data, time, components);
-  CHECK(type == "ElementData");
-  CHECK(components == 1);
-  std::map<std::size_t, double> byTag;
-  for (std::size_t i = 0; i < tags.size(); ++i) byTag[tags[i]] = data[i].at(0);
-  CHECK(byTag.size() == tags.size());
+  const test::ViewData view = test::viewData(views[0]);
+  CHECK(view.type == "ElementData");
+  CHECK(view.components == 1);
+  const std::map<std::size_t, double>& byTag = view.byTag;
   ViewValues out;
   std::vector<int> types;
   std::vector<std::vector<std::size_t>> elements, nodes;

@@ -2,6 +2,7 @@
 #include <gmsh.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -12,6 +13,7 @@
 #include "CadTestUtil.hpp"
 #include "cad/CadLoader.hpp"
 #include "cad/CadRemesher.hpp"
+#include "cad/FlatTetrahedra.hpp"
 #include "cad/GmshSession.hpp"
 #include "cad/MeshReader.hpp"
 #include "cad/PatchStage.hpp"
@@ -256,12 +258,7 @@ TEST_CASE("pipeline: --volume tries the next random factor when Gmsh fails") {
        }())
     volumes.push_back(tag);
   REQUIRE_FALSE(volumes.empty());
-  std::vector<std::size_t> nodeTags;
-  std::vector<double> xyz, parametric;
-  gmsh::model::mesh::getNodes(nodeTags, xyz, parametric, -1, -1, true, false);
-  std::map<std::size_t, Vec3> at;
-  for (std::size_t i = 0; i < nodeTags.size(); ++i)
-    at[nodeTags[i]] = Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+  std::map<std::size_t, Vec3> at = test::nodePositions();
   long total = 0, flat = 0;
   for (const int volume : volumes) {
     std::vector<std::size_t> tets, tetNodes;
@@ -276,6 +273,102 @@ TEST_CASE("pipeline: --volume tries the next random factor when Gmsh fails") {
   }
   CHECK(total == s.tetrahedra);
   CHECK(flat == s.flatTetrahedra);
+}
+
+// The triangles of the model open in Gmsh, by their corners' positions, with the
+// "min 6D angle" view's value on each (NaN where the view has none).
+std::map<std::set<std::array<double, 3>>, double> viewByCorners(const std::string& path) {
+  gmsh::clear();
+  gmsh::open(path);
+  std::map<std::size_t, Vec3> at = test::nodePositions();
+  std::vector<int> views;
+  gmsh::view::getTags(views);
+  const std::map<std::size_t, double> value =
+      views.empty() ? std::map<std::size_t, double>{} : test::viewData(views[0]).byTag;
+  const auto key = [&](std::size_t node) {
+    const Vec3& x = at[node];
+    return std::array<double, 3>{x.x(), x.y(), x.z()};
+  };
+  std::map<std::set<std::array<double, 3>>, double> out;
+  std::vector<std::size_t> triangles, triangleNodes;
+  gmsh::model::mesh::getElementsByType(2, triangles, triangleNodes);
+  for (std::size_t k = 0; k < triangles.size(); ++k) {
+    const auto v = value.find(triangles[k]);
+    out[{key(triangleNodes[3 * k]), key(triangleNodes[3 * k + 1]), key(triangleNodes[3 * k + 2])}] =
+        v == value.end() ? std::nan("") : v->second;
+  }
+  return out;
+}
+
+// Gmsh's 3D mesher renumbers the surface's nodes and elements: the view has to
+// follow the triangles, not the tags the write-back gave them. pump_carter at
+// 0.05 with Mesh.Optimize 0 has 476 flat tetrahedra, 383 of them removed by
+// flipping the plane edges under them (measured, session 18).
+TEST_CASE(
+    "pipeline: --volume removes the flat tetrahedra on planes and keeps the view on its "
+    "triangles") {
+  const fs::path dir = test::scratchDir("pipeline_volume_flat");
+  const std::string input = std::string(REMESH6D_CAD_INPUTS) + "/pump_carter.stp";
+  const std::string surfaceOnly = (dir / "surface.msh").string();
+  const std::string withVolume = (dir / "volume.msh").string();
+  GmshSession session(0);
+  CadRemeshOptions options = coarse(0.05, 2);
+  const CadRemeshSummary surface = remeshCadFile(input, surfaceOnly, options);
+  options.volume = true;
+  options.gmshNumbers = {{"Mesh.Optimize", 0}};
+  const CadRemeshSummary s = remeshCadFile(input, withVolume, options);
+  CHECK(s.mendedTetrahedra > 3 * s.flatTetrahedra);
+  CHECK(s.triangles == surface.triangles);
+
+  // Every surface triangle is a face of exactly one tetrahedron.
+  gmsh::clear();
+  gmsh::open(withVolume);
+  std::map<std::set<std::size_t>, int> facesOfTets;
+  long flat = 0;
+  {
+    std::map<std::size_t, Vec3> at = test::nodePositions();
+    std::vector<std::size_t> tets, n;
+    gmsh::model::mesh::getElementsByType(4, tets, n);
+    CHECK(static_cast<long>(tets.size()) == s.tetrahedra);
+    for (std::size_t k = 0; k < tets.size(); ++k) {
+      const std::size_t* q = &n[4 * k];
+      for (int i = 0; i < 4; ++i) {
+        std::set<std::size_t> f;
+        for (int j = 0; j < 4; ++j)
+          if (j != i) f.insert(q[j]);
+        ++facesOfTets[f];
+      }
+      flat += isFlatTetrahedron(at[q[0]], at[q[1]], at[q[2]], at[q[3]]);
+    }
+  }
+  CHECK(flat == s.flatTetrahedra);
+  std::vector<std::size_t> triangles, triangleNodes;
+  gmsh::model::mesh::getElementsByType(2, triangles, triangleNodes);
+  long notOnOneTet = 0;
+  for (std::size_t k = 0; k < triangles.size(); ++k)
+    notOnOneTet +=
+        facesOfTets[{triangleNodes[3 * k], triangleNodes[3 * k + 1], triangleNodes[3 * k + 2]}] !=
+        1;
+  CHECK(notOnOneTet == 0);
+
+  // The view: a value on every triangle, the surface-only run's on the triangles
+  // no flip changed, and the report's smallest angle is the file's.
+  const auto before = viewByCorners(surfaceOnly);
+  const auto after = viewByCorners(withVolume);
+  long missing = 0, differ = 0, common = 0;
+  double smallest = 180.0;
+  for (const auto& [corners, value] : after) {
+    if (std::isnan(value)) ++missing;
+    smallest = std::min(smallest, value);
+    const auto b = before.find(corners);
+    if (b == before.end()) continue;
+    ++common;
+    differ += b->second != value;
+  }
+  CHECK(missing == 0);
+  CHECK(differ == 0);
+  CHECK(common >= static_cast<long>(after.size()) - 4 * s.mendedTetrahedra);
+  CHECK(smallest == doctest::Approx(s.minAngleDeg).epsilon(1e-9));
 }
 
 TEST_CASE("pipeline: --volume that no random factor meshes fails with one line and no output") {
