@@ -20,8 +20,8 @@
 #include "cad/ParallelFor.hpp"
 #include "cad/PatchClearance.hpp"
 #include "cad/PatchStage.hpp"
+#include "cad/PlaneEdits.hpp"
 #include "cad/Stitcher.hpp"
-#include "cad/SurfaceFlips.hpp"
 #include "cad/TargetLength.hpp"
 #include "cad/TemporaryOutput.hpp"
 #include "cad/VolumeMesher.hpp"
@@ -44,7 +44,7 @@ std::string fixed(double v, int digits = 2) {
 }
 
 // A patch's plain data for the write-back, and its quality against the quality
-// asked: after the patch stage, and again after the flips of the volume's mend.
+// asked: after the patch stage, and again after the edits of the volume's mend.
 void collectPatch(PatchJob& job, const RemeshOptions& used, const RemeshStats& stats, long kept,
                   StitchPatch& sp, CadPatchSummary& ps) {
   TriMesh& mesh = job.mesh();
@@ -336,7 +336,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     });
   };
 
-  // The volume's mend of flat tetrahedra on planes: flips in our patch meshes,
+  // The volume's mend of flat tetrahedra on planes: edits of our patch meshes,
   // in the child that meshed (which writes) and then the same in the parent, so
   // that the report is of the mesh written.
   std::vector<TriMesh*> meshes;
@@ -345,14 +345,14 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     meshes.push_back(&job->mesh());
     tags.push_back(job->patch().tag);
   }
-  const PlaneEdgeFlipper flipUnderFlatTetrahedra = [&](const std::vector<PlaneEdgeFlip>& edges) {
+  const PlaneEditor editUnderFlatTetrahedra = [&](const std::vector<PlaneEdit>& edits) {
     std::vector<char> touched;
-    const std::vector<char> flipped = flipEdgesAt(meshes, tags, edges, touched);
+    const std::vector<char> made = applyPlaneEdits(meshes, tags, edits, touched);
     for (std::size_t i = 0; i < jobs.size(); ++i)
       if (touched[i])
         collectPatch(*jobs[i], used, stats[i], kept[i], stitched[i], summary.patches[i]);
     addUpPatches(summary);
-    return flipped;
+    return made;
   };
 
   t = Clock::now();
@@ -360,11 +360,13 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     // The tetrahedra stay in the child that wrote them; only their count comes back.
     const VolumeRun volume =
         meshVolumesAndWrite(input, model.volumes, written.nodes, options.volumeRandomFactors,
-                            options.gmshNumbers, flipUnderFlatTetrahedra, writeOutput);
-    if (!volume.flipped.empty()) {
-      const std::vector<char> again = flipUnderFlatTetrahedra(volume.flipped);
+                            options.gmshNumbers, editUnderFlatTetrahedra, writeOutput);
+    if (!volume.edits.empty()) {
+      const std::vector<char> again = editUnderFlatTetrahedra(volume.edits);
       if (std::count(again.begin(), again.end(), 1) != static_cast<long>(again.size()))
-        throw std::logic_error("the volume's surface flips did not repeat in the parent");
+        throw std::logic_error("the volume's surface edits did not repeat in the parent");
+      summary.nodes -= std::count_if(volume.edits.begin(), volume.edits.end(),
+                                     [](const PlaneEdit& e) { return e.collapse; });
     }
     summary.tetrahedra = volume.tetrahedra;
     summary.flatTetrahedra = volume.flatTetrahedra;
@@ -375,9 +377,9 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     summary.volumeSeconds = since(t) - volume.writeSeconds;
     report("volume: " + std::to_string(summary.tetrahedra) + " tetrahedra, " +
            std::to_string(summary.flatTetrahedra) + " flat, " +
-           std::to_string(summary.mendedTetrahedra) + " flat ones removed by flipping " +
-           std::to_string(volume.flipped.size()) + " plane edges (" + fixed(summary.volumeSeconds) +
-           " s; " + volume.how + ")");
+           std::to_string(summary.mendedTetrahedra) + " flat ones removed by " +
+           std::to_string(volume.edits.size()) + " edits of planes (" +
+           fixed(summary.volumeSeconds) + " s; " + volume.how + ")");
   } else {
     writeOutput();
     summary.writeSeconds = since(t);

@@ -63,7 +63,7 @@ std::vector<double> defaultVolumeRandomFactors() {
 
 VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& volumes,
                               long surfaceNodes, std::vector<double> factors,
-                              const GmshNumbers& gmshNumbers, const PlaneEdgeFlipper& flip,
+                              const GmshNumbers& gmshNumbers, const PlaneEditor& edit,
                               const std::function<void()>& write) {
   if (factors.empty()) factors = defaultVolumeRandomFactors();
   for (const auto& [name, value] : gmshNumbers)
@@ -76,7 +76,7 @@ VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& 
     gmsh::option::setNumber(kRandomFactorOption, factor);
     applyGmshNumbers(gmshNumbers);
     gmshCall("Gmsh", [] { gmsh::model::mesh::generate(3); });
-    const TetrahedraCount tetrahedra = countAndMendFlatTetrahedra(volumes, flip);
+    const TetrahedraCount tetrahedra = countAndMendFlatTetrahedra(volumes, edit);
     const auto start = std::chrono::steady_clock::now();
     try {
       write();
@@ -89,9 +89,9 @@ VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& 
     result << tetrahedra.total << ' ' << tetrahedra.flat << ' ' << tetrahedra.mended << ' '
            << seconds;
     result.precision(17);  // positions bit for bit: the parent finds its edges by them
-    for (const PlaneEdgeFlip& f : tetrahedra.flipped)
-      result << ' ' << f.surface << ' ' << f.a.x() << ' ' << f.a.y() << ' ' << f.a.z() << ' '
-             << f.b.x() << ' ' << f.b.y() << ' ' << f.b.z();
+    for (const PlaneEdit& e : tetrahedra.edits)
+      result << ' ' << e.surface << ' ' << e.collapse << ' ' << e.a.x() << ' ' << e.a.y() << ' '
+             << e.a.z() << ' ' << e.b.x() << ' ' << e.b.y() << ' ' << e.b.z();
     return result.str();
   });
 
@@ -105,9 +105,10 @@ VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& 
   VolumeRun run;
   std::istringstream result(tried.result);
   result >> run.tetrahedra >> run.flatTetrahedra >> run.mendedTetrahedra >> run.writeSeconds;
-  PlaneEdgeFlip f;
-  while (result >> f.surface >> f.a.x() >> f.a.y() >> f.a.z() >> f.b.x() >> f.b.y() >> f.b.z())
-    run.flipped.push_back(f);
+  PlaneEdit e;
+  while (result >> e.surface >> e.collapse >> e.a.x() >> e.a.y() >> e.a.z() >> e.b.x() >> e.b.y() >>
+         e.b.z())
+    run.edits.push_back(e);
   run.randomFactor = tried.value;
   run.attempts = static_cast<int>(tried.failed.size()) + 1;
   run.how = std::string(kRandomFactorOption) + " " + scientific(run.randomFactor) + ", try " +

@@ -14,13 +14,13 @@ namespace remesh6d {
 
 struct VolumeRun {
   long tetrahedra = 0;
-  long flatTetrahedra = 0;    // of zero volume, to rounding, left in the output
-  long mendedTetrahedra = 0;  // flat ones removed by flipping a plane edge (FlatTetrahedra.hpp)
-  std::vector<PlaneEdgeFlip> flipped;  // the surface flips that removed them
-  double randomFactor = 0.0;           // the Mesh.RandomFactor3D that meshed
-  int attempts = 0;                    // children started, the successful one included
-  double writeSeconds = 0.0;           // of the output, inside the successful child
-  std::string how;                     // "Mesh.RandomFactor3D 1e-07, try 1", for the progress line
+  long flatTetrahedra = 0;       // of zero volume, to rounding, left in the output
+  long mendedTetrahedra = 0;     // flat ones removed by edits of a plane (FlatTetrahedra.hpp)
+  std::vector<PlaneEdit> edits;  // the surface edits that removed them
+  double randomFactor = 0.0;     // the Mesh.RandomFactor3D that meshed
+  int attempts = 0;              // children started, the successful one included
+  double writeSeconds = 0.0;     // of the output, inside the successful child
+  std::string how;               // "Mesh.RandomFactor3D 1e-07, try 1", for the progress line
 };
 
 // The Mesh.RandomFactor3D tried in turn when none is given (VolumeMesher.cpp says why).
@@ -30,12 +30,12 @@ std::vector<double> defaultVolumeRandomFactors();
 // same child), trying `factors` in turn (empty: the default ladder).
 // `surfaceNodes` sizes Gmsh's Delaunay budget; `gmshNumbers` are the user's
 // -setnumber values, applied after ours (a Mesh.RandomFactor3D among them
-// replaces the ladder). `flip` mends the flat tetrahedra on planes in the child
-// (FlatTetrahedra.hpp); the parent applies `flipped` to its own mesh. Throws std::runtime_error
+// replaces the ladder). `edit` mends the flat tetrahedra on planes in the child
+// (FlatTetrahedra.hpp); the parent makes `edits` in its own mesh. Throws std::runtime_error
 // naming `input` when no factor meshes every volume, with the reason of each try.
 VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& volumes,
                               long surfaceNodes, std::vector<double> factors,
                               const std::vector<std::pair<std::string, double>>& gmshNumbers,
-                              const PlaneEdgeFlipper& flip, const std::function<void()>& write);
+                              const PlaneEditor& edit, const std::function<void()>& write);
 
 }  // namespace remesh6d

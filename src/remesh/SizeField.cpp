@@ -7,6 +7,7 @@
 // along the boundary are caps and needles (a 0.05-thick plate: 58% of the top's
 // triangles above theta_min / 2).
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <queue>
 
@@ -66,6 +67,22 @@ void PatchRemesher::initSizes() {
       }
     }
   });
+  // A conical point (zero normal) sets the size of its shortest edge: its fan
+  // needs triangles as narrow as they are long, since the normals around it
+  // differ by the apex's spread whatever the distance. With L there, the fan's
+  // far edges are long in 6D and its sides short in 3D, and the triangle
+  // between two curve nodes next to it has a 6D angle of 0 (crankarm.brep's
+  // surfaces 40 and 46: sides 1.25, 1.25 and 9.77).
+  for (Index v = 0; v < mesh_.vertexSlots(); ++v) {
+    if (!mesh_.vertexAlive(v) || mesh_.normal(v).squaredNorm() != 0.0) continue;
+    double shortest = INFINITY;
+    mesh_.forEachNeighbour(v, [&](Index w) { shortest = std::min(shortest, length(v, w)); });
+    const double s = std::max({shortest, options_.minEdgeLength, 1e-9 * options_.targetLength});
+    if (std::isfinite(s) && s < size_[v]) {
+      size_[v] = s;
+      front.emplace(s, v);
+    }
+  }
   // Dijkstra over the edges: size(w) <= size(v) + kSizeGradation |vw|.
   while (!front.empty()) {
     const auto [s, v] = front.top();

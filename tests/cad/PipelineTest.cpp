@@ -302,8 +302,9 @@ std::map<std::set<std::array<double, 3>>, double> viewByCorners(const std::strin
 
 // Gmsh's 3D mesher renumbers the surface's nodes and elements: the view has to
 // follow the triangles, not the tags the write-back gave them. pump_carter at
-// 0.05 with Mesh.Optimize 0 has 476 flat tetrahedra, 383 of them removed by
-// flipping the plane edges under them (measured, session 18).
+// 0.05 with Mesh.Optimize 0 has 476 flat tetrahedra, 465 of them removed by
+// flips of the plane edges under them and removals of plane nodes (measured,
+// session 18); the report counts the mesh written.
 TEST_CASE(
     "pipeline: --volume removes the flat tetrahedra on planes and keeps the view on its "
     "triangles") {
@@ -317,8 +318,11 @@ TEST_CASE(
   options.volume = true;
   options.gmshNumbers = {{"Mesh.Optimize", 0}};
   const CadRemeshSummary s = remeshCadFile(input, withVolume, options);
-  CHECK(s.mendedTetrahedra > 3 * s.flatTetrahedra);
-  CHECK(s.triangles == surface.triangles);
+  CHECK(s.mendedTetrahedra > 10 * s.flatTetrahedra);
+  // A node removal takes two triangles with it.
+  CHECK(s.triangles < surface.triangles);
+  CHECK((surface.triangles - s.triangles) % 2 == 0);
+  CHECK(surface.nodes - s.nodes == (surface.triangles - s.triangles) / 2);
 
   // Every surface triangle is a face of exactly one tetrahedron.
   gmsh::clear();
@@ -350,9 +354,13 @@ TEST_CASE(
         facesOfTets[{triangleNodes[3 * k], triangleNodes[3 * k + 1], triangleNodes[3 * k + 2]}] !=
         1;
   CHECK(notOnOneTet == 0);
+  CHECK(static_cast<long>(triangles.size()) == s.triangles);
+  // The nodes the report counts are the triangles' corners.
+  CHECK(static_cast<long>(
+            std::set<std::size_t>(triangleNodes.begin(), triangleNodes.end()).size()) == s.nodes);
 
   // The view: a value on every triangle, the surface-only run's on the triangles
-  // no flip changed, and the report's smallest angle is the file's.
+  // no edit changed, and the report's smallest angle is the file's.
   const auto before = viewByCorners(surfaceOnly);
   const auto after = viewByCorners(withVolume);
   long missing = 0, differ = 0, common = 0;
@@ -367,7 +375,7 @@ TEST_CASE(
   }
   CHECK(missing == 0);
   CHECK(differ == 0);
-  CHECK(common >= static_cast<long>(after.size()) - 4 * s.mendedTetrahedra);
+  CHECK(common >= static_cast<long>(after.size()) - 3 * s.mendedTetrahedra);
   CHECK(smallest == doctest::Approx(s.minAngleDeg).epsilon(1e-9));
 }
 
@@ -644,6 +652,23 @@ const CadPatchSummary* patchOf(const CadRemeshSummary& s, int tag) {
 }
 
 }  // namespace
+
+TEST_CASE("pipeline: a conical point gets a fan, not one triangle of 0 degrees") {
+  const fs::path dir = test::scratchDir("conical_fan");
+  GmshSession session(0);
+  const CadRemeshSummary crankarm = remeshAtDefault("crankarm.brep", dir);
+  // Faces 40 and 46 each meet a conical point (a B-spline side collapsed there,
+  // its normals 0.11 rad apart): with L at the point their triangle between
+  // the first curve nodes had a 6D angle of 0 (sides 1.25, 1.25 and 9.77); the
+  // point's own size makes a fan there (session 18).
+  for (const int tag : {40, 46}) {
+    CAPTURE(tag);
+    const CadPatchSummary* p = patchOf(crankarm, tag);
+    REQUIRE(p);
+    CHECK(p->qualityReached);
+    CHECK(p->quality.minAngleDeg > 1.0);
+  }
+}
 
 TEST_CASE("pipeline: narrow CAD corners give up their first curve nodes, within the size rule") {
   // crankarm's faces 11 and 19 are strips that narrow to a corner of a few

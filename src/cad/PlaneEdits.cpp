@@ -1,4 +1,4 @@
-#include "cad/SurfaceFlips.hpp"
+#include "cad/PlaneEdits.hpp"
 
 #include <array>
 #include <map>
@@ -6,8 +6,8 @@
 
 namespace remesh6d {
 
-std::vector<char> flipEdgesAt(const std::vector<TriMesh*>& meshes, const std::vector<int>& tags,
-                              const std::vector<PlaneEdgeFlip>& flips, std::vector<char>& touched) {
+std::vector<char> applyPlaneEdits(const std::vector<TriMesh*>& meshes, const std::vector<int>& tags,
+                                  const std::vector<PlaneEdit>& edits, std::vector<char>& touched) {
   using Key = std::array<double, 3>;
   std::unordered_map<int, std::size_t> patchOf;
   for (std::size_t i = 0; i < tags.size(); ++i) patchOf.emplace(tags[i], i);
@@ -28,21 +28,28 @@ std::vector<char> flipEdgesAt(const std::vector<TriMesh*>& meshes, const std::ve
   };
 
   touched.assign(meshes.size(), 0);
-  std::vector<char> flipped(flips.size(), 0);
-  for (std::size_t k = 0; k < flips.size(); ++k) {
-    const auto patch = patchOf.find(flips[k].surface);
+  std::vector<char> made(edits.size(), 0);
+  for (std::size_t k = 0; k < edits.size(); ++k) {
+    const PlaneEdit& e = edits[k];
+    const auto patch = patchOf.find(e.surface);
     if (patch == patchOf.end()) continue;
     const std::size_t i = patch->second;
-    const TriMesh::Index a = find(i, flips[k].a), b = find(i, flips[k].b);
+    const TriMesh::Index a = find(i, e.a), b = find(i, e.b);
     if (a == TriMesh::kInvalid || b == TriMesh::kInvalid) continue;
     TriMesh& mesh = *meshes[i];
     const TriMesh::Index h = mesh.findHalfedge(a, b);
-    if (h != TriMesh::kInvalid && mesh.flip(h)) {
-      flipped[k] = 1;
-      touched[i] = 1;
+    if (h == TriMesh::kInvalid) continue;
+    if (e.collapse) {
+      if (mesh.isLocked(a) || mesh.isBoundaryVertex(a) || mesh.collapse(h) == TriMesh::kInvalid)
+        continue;
+      vertexAt[i].erase(Key{e.a.x(), e.a.y(), e.a.z()});
+    } else if (!mesh.flip(h)) {
+      continue;
     }
+    made[k] = 1;
+    touched[i] = 1;
   }
-  return flipped;
+  return made;
 }
 
 }  // namespace remesh6d
