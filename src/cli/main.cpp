@@ -132,8 +132,8 @@ int runCad(const CommandLine& cl) {
   if (r.flatTetrahedra > 0)
     s.warnings.push_back(std::to_string(r.flatTetrahedra) + " of " + std::to_string(r.tetrahedra) +
                          " tetrahedra are flat (zero volume): Gmsh's boundary recovery left them "
-                         "between coplanar surface nodes of the anisotropic mesh, and no flip of "
-                         "a plane edge under them removed them; an isotropic "
+                         "between coplanar surface nodes of the anisotropic mesh, where no edit "
+                         "of a plane (an edge flip, a node removal) reaches them; an isotropic "
                          "one (-s 0) avoided them where measured (docs/cad_models.md)");
   s.volumeRandomFactor = r.volumeRandomFactor;
   s.volumeAttempts = r.volumeAttempts;
