@@ -216,7 +216,6 @@ std::vector<Mend> removalMends(const MeshState& s) {
           if (s.planeNodes.count(node)) tetsAt[node];
         }
   if (tetsAt.empty()) return {};
-  std::unordered_map<Face, int, FaceHash> faceCount;  // every tetrahedron's faces, at candidates
   for (std::size_t v = 0; v < s.volumes.size(); ++v)
     for (std::size_t k = 0; k < s.volumes[v].tets.size(); ++k) {
       for (int i = 0; i < 4; ++i) {
@@ -278,21 +277,30 @@ std::vector<Mend> removalMends(const MeshState& s) {
   }
   std::sort(candidates.begin(), candidates.end(),
             [](const Candidate& x, const Candidate& y) { return x.a < y.a; });
+  // Per face behind: the tetrahedra that have it, and the candidates it is behind.
+  struct Behind {
+    int tetrahedra = 0, candidates = 0;
+  };
+  std::unordered_map<Face, Behind, FaceHash> behindCounts;
   for (const Candidate& c : candidates)
-    for (const Face& f : c.behind) faceCount.emplace(f, 0);
+    for (const Face& f : c.behind) ++behindCounts[f].candidates;
   for (const MeshState::Volume& vol : s.volumes)
     for (std::size_t k = 0; k < vol.tets.size(); ++k)
       for (const Face& f : facesOf(vol.tetNodes, k)) {
-        const auto it = faceCount.find(f);
-        if (it != faceCount.end()) ++it->second;
+        const auto it = behindCounts.find(f);
+        if (it != behindCounts.end()) ++it->second.tetrahedra;
       }
 
   std::vector<Mend> out;
   std::unordered_set<std::size_t> usedTriangles, usedNodes;
   for (const Candidate& c : candidates) {
-    // Each face behind is the surface afterwards: one tetrahedron of a's and one other.
-    if (std::any_of(c.behind.begin(), c.behind.end(),
-                    [&](const Face& f) { return faceCount.at(f) != 2; }))
+    // Each face behind is the surface afterwards: one tetrahedron of a's and one
+    // other, which no other removal takes (two nodes whose tetrahedra meet face to
+    // face would leave that face with none).
+    if (std::any_of(c.behind.begin(), c.behind.end(), [&](const Face& f) {
+          const Behind& b = behindCounts.at(f);
+          return b.tetrahedra != 2 || b.candidates != 1;
+        }))
       continue;
     if (usedNodes.count(c.a) || usedNodes.count(c.c) ||
         std::any_of(c.fan.begin(), c.fan.end(),

@@ -35,37 +35,41 @@ void rewriteModelMesh(const MeshChanges& changes) {
     gmsh::model::mesh::getElements(e.types, e.elements, e.elementNodes, dim, tag);
     const std::size_t perNode = e.parametric.size() / std::max<std::size_t>(1, e.nodeTags.size());
     if (e.parametric.size() != perNode * e.nodeTags.size()) e.parametric.clear();
-    EntityMesh kept = e;
-    kept.nodeTags.clear();
-    kept.xyz.clear();
-    kept.parametric.clear();
+    // Compacted in place: what is kept moves down over what is dropped.
+    std::size_t keptNodes = 0;
     for (std::size_t i = 0; i < e.nodeTags.size(); ++i) {
       if (droppedNodes.count(e.nodeTags[i])) continue;
-      kept.nodeTags.push_back(e.nodeTags[i]);
-      kept.xyz.insert(kept.xyz.end(), e.xyz.begin() + 3 * i, e.xyz.begin() + 3 * i + 3);
-      if (!e.parametric.empty())
-        kept.parametric.insert(kept.parametric.end(), e.parametric.begin() + perNode * i,
-                               e.parametric.begin() + perNode * (i + 1));
-    }
-    for (std::size_t t = 0; t < e.types.size(); ++t) {
-      const std::size_t n =
-          e.elements[t].empty() ? 0 : e.elementNodes[t].size() / e.elements[t].size();
-      kept.elements[t].clear();
-      kept.elementNodes[t].clear();
-      for (std::size_t k = 0; k < e.elements[t].size(); ++k) {
-        const std::size_t element = e.elements[t][k];
-        if (dropped.count(element)) continue;
-        kept.elements[t].push_back(element);
-        const auto changed = e.types[t] == 2 ? corners.find(element) : corners.end();
-        if (changed != corners.end())
-          kept.elementNodes[t].insert(kept.elementNodes[t].end(), changed->second.begin(),
-                                      changed->second.end());
-        else
-          kept.elementNodes[t].insert(kept.elementNodes[t].end(), e.elementNodes[t].begin() + n * k,
-                                      e.elementNodes[t].begin() + n * (k + 1));
+      if (keptNodes != i) {
+        e.nodeTags[keptNodes] = e.nodeTags[i];
+        std::copy_n(e.xyz.begin() + 3 * i, 3, e.xyz.begin() + 3 * keptNodes);
+        if (!e.parametric.empty())
+          std::copy_n(e.parametric.begin() + perNode * i, perNode,
+                      e.parametric.begin() + perNode * keptNodes);
       }
+      ++keptNodes;
     }
-    mesh.push_back(std::move(kept));
+    e.nodeTags.resize(keptNodes);
+    e.xyz.resize(3 * keptNodes);
+    if (!e.parametric.empty()) e.parametric.resize(perNode * keptNodes);
+    for (std::size_t t = 0; t < e.types.size(); ++t) {
+      std::vector<std::size_t>& elements = e.elements[t];
+      std::vector<std::size_t>& nodes = e.elementNodes[t];
+      const std::size_t n = elements.empty() ? 0 : nodes.size() / elements.size();
+      std::size_t keptElements = 0;
+      for (std::size_t k = 0; k < elements.size(); ++k) {
+        if (dropped.count(elements[k])) continue;
+        const auto changed = e.types[t] == 2 ? corners.find(elements[k]) : corners.end();
+        if (changed != corners.end())
+          std::copy(changed->second.begin(), changed->second.end(),
+                    nodes.begin() + n * keptElements);
+        else if (keptElements != k)
+          std::copy_n(nodes.begin() + n * k, n, nodes.begin() + n * keptElements);
+        elements[keptElements++] = elements[k];
+      }
+      elements.resize(keptElements);
+      nodes.resize(n * keptElements);
+    }
+    mesh.push_back(std::move(e));
   }
   gmsh::model::mesh::clear();
   for (const EntityMesh& e : mesh)
