@@ -15,6 +15,7 @@
 
 #include "cad/CadExtraction.hpp"
 #include "cad/CornerRepair.hpp"
+#include "cad/CurveNodeSlide.hpp"
 #include "cad/CurvePasses.hpp"
 #include "cad/GmshSession.hpp"
 #include "cad/ParallelFor.hpp"
@@ -276,6 +277,8 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
         conformAll(which);
         remeshAll(which);
       });
+  summary.curveSlides =
+      gmshCall("the curve node slides", [&] { return slideCurveNodes(jobs, targets, used); });
   const CornerRepairCounts& repair = summary.cornerRepair;
   const CornerRepairCounts& widened = summary.cornerWidening;
   summary.patchSeconds = since(t);
@@ -301,6 +304,10 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
               ? "; narrow corners: " + std::to_string(widened.edits) +
                     " curve nodes taken off in " + std::to_string(widened.rounds) + " rounds, " +
                     std::to_string(widened.undone) + " undone"
+              : "") +
+         (summary.curveSlides.moved > 0
+              ? "; curve nodes slid: " + std::to_string(summary.curveSlides.moved) + " of " +
+                    std::to_string(summary.curveSlides.nodes)
               : ""));
 
   // ---- stitch, volume, write ----
@@ -372,6 +379,7 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
     summary.flatTetrahedra = volume.flatTetrahedra;
     summary.mendedTetrahedra = volume.mendedTetrahedra;
     summary.volumeRandomFactor = volume.randomFactor;
+    summary.volumeOptimized = volume.optimized;
     summary.volumeAttempts = volume.attempts;
     summary.writeSeconds = volume.writeSeconds;
     summary.volumeSeconds = since(t) - volume.writeSeconds;

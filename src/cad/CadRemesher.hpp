@@ -60,6 +60,7 @@ struct CadRemeshSummary {
   long flatTetrahedra = 0;          // of zero volume, left in the output (VolumeMesher.hpp)
   long mendedTetrahedra = 0;        // flat ones removed by a flip of the plane edge under them
   double volumeRandomFactor = 0.0;  // the Mesh.RandomFactor3D that meshed (--volume)
+  bool volumeOptimized = true;      // false: Gmsh's optimizer was left out (VolumeMesher.cpp)
   int volumeAttempts = 0;           // the tries it took (VolumeMesher.hpp)
   double minAngleDeg = 0.0, meanMinAngleDeg = 0.0;
   std::vector<CadPatchSummary> patches;  // in surface tag order
@@ -67,6 +68,7 @@ struct CadRemeshSummary {
   RemeshStats stats;
   CornerRepairCounts cornerRepair;
   CornerRepairCounts cornerWidening;  // widenNarrowCorners: `splits` are nodes taken off
+  CurveSlideCounts curveSlides;       // slideCurveNodes
   int threads = 1;
   double loadSeconds = 0, initialMeshSeconds = 0, extractSeconds = 0, curveSeconds = 0,
          patchSeconds = 0, stitchSeconds = 0, volumeSeconds = 0, writeSeconds = 0, totalSeconds = 0;

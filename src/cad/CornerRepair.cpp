@@ -182,7 +182,7 @@ CornerRepairCounts widenNarrowCorners(
     const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
     std::vector<long>& kept, const std::function<void(const std::vector<std::size_t>&)>& rerun) {
   CornerRepairCounts counts;
-  RepairKind<CurveNodeDrop> corners;
+  RepairKind<CurveNodeAt> corners;
   corners.fewerBad = true;
   // Only on patches below the quality asked, as the needle splits: a patch that
   // reaches it keeps its curves (narrowCornerNodes finds none there).
@@ -190,7 +190,7 @@ CornerRepairCounts widenNarrowCorners(
     return gmshCall("surface " + std::to_string(jobs[i]->patch().tag),
                     [&] { return jobs[i]->narrowCornerNodes(options); });
   };
-  corners.apply = [](const CurveNodeDrop& d, CurveTargets& t) {
+  corners.apply = [](const CurveNodeAt& d, CurveTargets& t) {
     const auto curve = t.find(d.curve);
     if (curve == t.end() || curve->second.size() < 3) return false;
     std::vector<CurveNode>& target = curve->second;

@@ -515,7 +515,7 @@ std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& opti
   return out;
 }
 
-std::vector<CurveNodeDrop> PatchJob::narrowCornerNodes(const RemeshOptions& options) const {
+std::vector<CurveNodeAt> PatchJob::narrowCornerNodes(const RemeshOptions& options) const {
   const Metric6D metric(options.normalWeight());
   const double badCos = options.badAngleCosine();
   // One pass: the patch's verdict (its angles as faceMinAngles measures them,
@@ -562,17 +562,60 @@ std::vector<CurveNodeDrop> PatchJob::narrowCornerNodes(const RemeshOptions& opti
     }
     return -1;
   };
-  std::vector<CurveNodeDrop> out;
+  std::vector<CurveNodeAt> out;
   for (const auto& [f, c] : corners) {
     const auto t = mesh_.faceVertices(f);
     const TriMesh::Index point = t[c], a = t[(c + 1) % 3], b = t[(c + 2) % 3];
     if (!inStrip.count(a) && !inStrip.count(b)) continue;
     for (const TriMesh::Index v : {a, b}) {
       const int tag = isCadPoint(v) ? -1 : firstEdgeChain(point, v);
-      if (tag >= 0) out.push_back(CurveNodeDrop{tag, mesh_.position(v)});
+      if (tag >= 0) out.push_back(CurveNodeAt{tag, mesh_.position(v)});
     }
   }
   return out;
+}
+
+std::vector<CurveNodeAt> PatchJob::strandedCurveNodes(const RemeshOptions& options) const {
+  const Metric6D metric(options.normalWeight());
+  const double badCos = options.badAngleCosine();
+  long good = 0, total = 0, forced = 0;
+  std::vector<TriMesh::Index> stranded;
+  for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f) {
+    if (!mesh_.faceAlive(f)) continue;
+    ++total;
+    const BadKind kind = badKind(f, metric, badCos, nullptr);
+    if (kind == BadKind::kGood) ++good;
+    if (kind == BadKind::kAtSharpCorner) ++forced;
+    if (kind != BadKind::kOnCurves) continue;
+    for (const TriMesh::Index v : mesh_.faceVertices(f))
+      if (!isCadPoint(v)) stranded.push_back(v);
+  }
+  if (stranded.empty() || anglesReached(good, total, forced)) return {};
+  std::sort(stranded.begin(), stranded.end());
+  stranded.erase(std::unique(stranded.begin(), stranded.end()), stranded.end());
+  std::vector<CurveNodeAt> out;
+  for (const auto& [tag, chain] : chains_)
+    for (const TriMesh::Index v : chain)
+      if (std::binary_search(stranded.begin(), stranded.end(), v))
+        out.push_back(CurveNodeAt{tag, mesh_.position(v)});
+  return out;
+}
+
+TriMesh::Index PatchJob::chainVertexAt(int curve, const Vec3& x) const {
+  const auto chain = chains_.find(curve);
+  if (chain == chains_.end()) return TriMesh::kInvalid;
+  for (const TriMesh::Index v : chain->second)
+    if (mesh_.position(v) == x) return mesh_.isBoundaryVertex(v) ? v : TriMesh::kInvalid;
+  return TriMesh::kInvalid;
+}
+
+void PatchJob::slideChainVertex(int curve, TriMesh::Index v, const CurveNode& to,
+                                const SurfacePoint& q) {
+  const std::vector<TriMesh::Index>& chain = chains_.at(curve);
+  std::vector<double>& ts = chainT_.at(curve);
+  for (std::size_t i = 0; i < chain.size(); ++i)
+    if (chain[i] == v) ts[i] = to.t;
+  mesh_.move(v, to.x, q.n, q.uv);
 }
 
 }  // namespace remesh6d

@@ -34,8 +34,8 @@ struct CurveEdgeSplit {
   Vec3 x0 = Vec3::Zero(), x1 = Vec3::Zero();
 };
 
-// A curve node to take out of the curve's targets: the curve, the node's position.
-struct CurveNodeDrop {
+// A curve node: the curve, the node's position (to take out of the targets, to slide).
+struct CurveNodeAt {
   int curve = 0;
   Vec3 x = Vec3::Zero();
 };
@@ -91,7 +91,20 @@ class PatchJob {
   // at a cusp the strip can stay narrow farther than that, and the needles
   // there are the price of the accuracy asked (t20_data). None on a patch whose
   // angles reach the quality asked.
-  std::vector<CurveNodeDrop> narrowCornerNodes(const RemeshOptions& options) const;
+  std::vector<CurveNodeAt> narrowCornerNodes(const RemeshOptions& options) const;
+
+  // The curve nodes (CAD points aside) of the triangles below theta_min / 2
+  // whose three corners are curve nodes, when the patch is below the quality
+  // asked; none otherwise. No patch operation moves them (CurveNodeSlide).
+  std::vector<CurveNodeAt> strandedCurveNodes(const RemeshOptions& options) const;
+
+  // The vertex of the chain along `curve` at x, or kInvalid (no such chain or
+  // node, or the chain is a seam: its nodes are not on the patch's boundary).
+  TriMesh::Index chainVertexAt(int curve, const Vec3& x) const;
+
+  // Moves chain vertex v of `curve` to the curve node `to`, with q its
+  // projection onto the patch (normal and parameters).
+  void slideChainVertex(int curve, TriMesh::Index v, const CurveNode& to, const SurfacePoint& q);
 
   // Cosine of the 6D angle at the CAD point `point` between the curves of the
   // chain edges point-a and point-b, from chords of a thousandth of those edges'

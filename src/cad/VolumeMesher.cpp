@@ -55,25 +55,53 @@ std::string scientific(double v) {
   return text;
 }
 
+std::string describe(const VolumeTry& t) {
+  return std::string(kRandomFactorOption) + " " + scientific(t.factor) +
+         (t.optimize ? "" : " without Mesh.Optimize");
+}
+
 }  // namespace
 
 std::vector<double> defaultVolumeRandomFactors() {
   return {std::begin(kRandomFactors), std::end(kRandomFactors)};
 }
 
+// One try of the ladder: a factor, and whether Gmsh's optimizer runs after the
+// tetrahedralization. The optimizer itself can fail on a valid one: block.stp at
+// --relative-size 0.05 after session 19's curve node slides gave "A deleted
+// triangle is a neighbor of a non deleted triangle" in Mesh.Optimize at 1e-7,
+// while 1e-6 and 1e-5 failed boundary recovery (as 1e-6 did before the slides);
+// at 1e-7 without the optimizer it meshed (299,517 tetrahedra). So when every
+// factor fails, the first is tried once more without the optimizer.
+std::vector<VolumeTry> volumeLadder(std::vector<double> factors, const GmshNumbers& gmshNumbers) {
+  bool fallback = factors.empty();
+  if (factors.empty()) factors = defaultVolumeRandomFactors();
+  for (const auto& [name, value] : gmshNumbers)
+    if (name == kRandomFactorOption) {
+      factors = {value};
+      fallback = false;
+    }
+  std::vector<VolumeTry> tries;
+  for (const double f : factors) tries.push_back({f, true});
+  if (fallback) tries.push_back({factors.front(), false});
+  return tries;
+}
+
 VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& volumes,
                               long surfaceNodes, std::vector<double> factors,
                               const GmshNumbers& gmshNumbers, const PlaneEditor& edit,
                               const std::function<void()>& write) {
-  if (factors.empty()) factors = defaultVolumeRandomFactors();
-  for (const auto& [name, value] : gmshNumbers)
-    if (name == kRandomFactorOption) factors = {value};
+  const std::vector<VolumeTry> tries = volumeLadder(std::move(factors), gmshNumbers);
+  std::vector<double> indices(tries.size());
+  for (std::size_t i = 0; i < tries.size(); ++i) indices[i] = static_cast<double>(i);
 
-  const ChildAttempts tried = firstSucceedingChild(factors, [&](double factor) {
+  const ChildAttempts tried = firstSucceedingChild(indices, [&](double index) {
+    const VolumeTry& t = tries[static_cast<std::size_t>(index)];
     gmsh::option::setNumber(
         "Mesh.MaxIterDelaunay3D",
         kInsertionsPerNode * static_cast<double>(surfaceNodes) + kInsertionsFloor);
-    gmsh::option::setNumber(kRandomFactorOption, factor);
+    gmsh::option::setNumber(kRandomFactorOption, t.factor);
+    if (!t.optimize) gmsh::option::setNumber("Mesh.Optimize", 0);
     applyGmshNumbers(gmshNumbers);
     gmshCall("Gmsh", [] { gmsh::model::mesh::generate(3); });
     const TetrahedraCount tetrahedra = countAndMendFlatTetrahedra(volumes, edit);
@@ -98,8 +126,8 @@ VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& 
   if (!tried.succeeded) {
     std::string reasons;
     for (const ChildAttempts::Failure& f : tried.failed)
-      reasons += (reasons.empty() ? "" : "; ") + std::string(kRandomFactorOption) + " " +
-                 scientific(f.value) + ": " + firstLine(f.reason);
+      reasons += (reasons.empty() ? "" : "; ") +
+                 describe(tries[static_cast<std::size_t>(f.value)]) + ": " + firstLine(f.reason);
     throw std::runtime_error("'" + input + "': volume meshing failed (" + reasons + ")");
   }
   VolumeRun run;
@@ -109,10 +137,11 @@ VolumeRun meshVolumesAndWrite(const std::string& input, const std::vector<int>& 
   while (result >> e.surface >> e.collapse >> e.a.x() >> e.a.y() >> e.a.z() >> e.b.x() >> e.b.y() >>
          e.b.z())
     run.edits.push_back(e);
-  run.randomFactor = tried.value;
+  const VolumeTry& used = tries[static_cast<std::size_t>(tried.value)];
+  run.randomFactor = used.factor;
+  run.optimized = used.optimize;
   run.attempts = static_cast<int>(tried.failed.size()) + 1;
-  run.how = std::string(kRandomFactorOption) + " " + scientific(run.randomFactor) + ", try " +
-            std::to_string(run.attempts);
+  run.how = describe(used) + ", try " + std::to_string(run.attempts);
   return run;
 }
 

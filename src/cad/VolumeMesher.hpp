@@ -18,6 +18,7 @@ struct VolumeRun {
   long mendedTetrahedra = 0;     // flat ones removed by edits of a plane (FlatTetrahedra.hpp)
   std::vector<PlaneEdit> edits;  // the surface edits that removed them
   double randomFactor = 0.0;     // the Mesh.RandomFactor3D that meshed
+  bool optimized = true;         // false: meshed by the last try, without Gmsh's optimizer
   int attempts = 0;              // children started, the successful one included
   double writeSeconds = 0.0;     // of the output, inside the successful child
   std::string how;               // "Mesh.RandomFactor3D 1e-07, try 1", for the progress line
@@ -26,8 +27,22 @@ struct VolumeRun {
 // The Mesh.RandomFactor3D tried in turn when none is given (VolumeMesher.cpp says why).
 std::vector<double> defaultVolumeRandomFactors();
 
+// One try: a Mesh.RandomFactor3D, and whether Gmsh's optimizer runs after the
+// tetrahedralization.
+struct VolumeTry {
+  double factor = 0.0;
+  bool optimize = true;
+};
+
+// The tries in turn: `factors` as given; none given, the default ladder and then
+// its first factor once more without the optimizer (VolumeMesher.cpp says why);
+// a Mesh.RandomFactor3D among the user's `gmshNumbers`, that one alone.
+std::vector<VolumeTry> volumeLadder(std::vector<double> factors,
+                                    const std::vector<std::pair<std::string, double>>& gmshNumbers);
+
 // Meshes every volume of `volumes` with tetrahedra and then calls `write` (in the
-// same child), trying `factors` in turn (empty: the default ladder).
+// same child), trying `factors` in turn (empty: the default ladder, and then its
+// first factor once more without Mesh.Optimize, whose own failures end some tries).
 // `surfaceNodes` sizes Gmsh's Delaunay budget; `gmshNumbers` are the user's
 // -setnumber values, applied after ours (a Mesh.RandomFactor3D among them
 // replaces the ladder). `edit` mends the flat tetrahedra on planes in the child

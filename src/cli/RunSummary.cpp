@@ -51,6 +51,9 @@ void printSummary(std::ostream& out, const RunSummary& s) {
   if (s.widenedNodes + s.widenUndone > 0)
     out << "Info    : narrow corners: " << s.widenedNodes << " curve nodes taken off in "
         << s.widenRounds << " rounds, " << s.widenUndone << " undone\n";
+  if (s.slidNodes > 0)
+    out << "Info    : curve nodes slid along their curves: " << s.slidNodes << " of "
+        << s.slideNodes << " tried, in " << s.slideRounds << " rounds\n";
   if (s.forcedCornerTriangles > 0) {
     out << "Info    : " << s.forcedCornerTriangles
         << " triangles alone in CAD corners narrower than theta_min / 2, not counted against"
@@ -117,12 +120,15 @@ void writeJsonReport(const std::string& file, const std::string& path, const Run
         << ", \"rounds\": " << s.cornerRounds << ", \"rounds_undone\": " << s.cornerUndone
         << "},\n  \"narrow_corners\": {\"curve_nodes_taken_off\": " << s.widenedNodes
         << ", \"rounds\": " << s.widenRounds << ", \"rounds_undone\": " << s.widenUndone
+        << "},\n  \"curve_slides\": {\"nodes_tried\": " << s.slideNodes
+        << ", \"nodes_moved\": " << s.slidNodes << ", \"rounds\": " << s.slideRounds
         << "},\n  \"forced_corner_triangles\": " << s.forcedCornerTriangles << ",\n";
     if (s.cad && s.volumeAttempts > 0)
       f << "  \"volume\": {\"tetrahedra\": " << s.tetrahedra << ", \"flat\": " << s.flatTetrahedra
         << ", \"flat_removed\": " << s.mendedTetrahedra
-        << ", \"random_factor\": " << s.volumeRandomFactor << ", \"tries\": " << s.volumeAttempts
-        << "},\n";
+        << ", \"random_factor\": " << s.volumeRandomFactor
+        << ", \"optimized\": " << (s.volumeOptimized ? "true" : "false")
+        << ", \"tries\": " << s.volumeAttempts << "},\n";
     f << "  \"seconds\": {";
     for (std::size_t i = 0; i < s.phaseSeconds.size(); ++i)
       f << (i ? ", " : "") << "\"" << s.phaseSeconds[i].first << "\": " << s.phaseSeconds[i].second;

@@ -26,6 +26,8 @@ struct RunSummary {
   // CAD runs: curve nodes taken off at narrow CAD corners, rounds kept and undone.
   long widenedNodes = 0;
   int widenRounds = 0, widenUndone = 0;
+  long slideNodes = 0, slidNodes = 0;  // curve nodes tried, moved (cad/CurveNodeSlide)
+  int slideRounds = 0;
   // CAD runs: triangles alone in a CAD corner narrower than theta_min / 2, which
   // the quality asked does not count (BadTriangles), and the surfaces they are on.
   long forcedCornerTriangles = 0;
@@ -35,6 +37,7 @@ struct RunSummary {
   // them and the tries it took (0 tries: no volume meshed).
   long tetrahedra = 0, flatTetrahedra = 0, mendedTetrahedra = 0;
   double volumeRandomFactor = 0.0;
+  bool volumeOptimized = true;
   int volumeAttempts = 0;
   std::vector<std::pair<std::string, double>> phaseSeconds;  // in run order
   bool qualityReached = true;

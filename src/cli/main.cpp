@@ -125,6 +125,9 @@ int runCad(const CommandLine& cl) {
   s.widenedNodes = r.cornerWidening.edits;
   s.widenRounds = r.cornerWidening.rounds;
   s.widenUndone = r.cornerWidening.undone;
+  s.slideNodes = r.curveSlides.nodes;
+  s.slidNodes = r.curveSlides.moved;
+  s.slideRounds = r.curveSlides.rounds;
   s.lengthPercentiles = false;
   s.tetrahedra = r.tetrahedra;
   s.flatTetrahedra = r.flatTetrahedra;
@@ -136,6 +139,7 @@ int runCad(const CommandLine& cl) {
                          "of a plane (an edge flip, a node removal) reaches them; an isotropic "
                          "one (-s 0) avoided them where measured (docs/cad_models.md)");
   s.volumeRandomFactor = r.volumeRandomFactor;
+  s.volumeOptimized = r.volumeOptimized;
   s.volumeAttempts = r.volumeAttempts;
   QualitySummary& q = s.quality;
   q.triangles = r.triangles;

@@ -231,6 +231,30 @@ TEST_CASE("pipeline: a tetrahedron is flat when its corners are coplanar, to rou
   CHECK_FALSE(isFlatTetrahedron(a, b, c, Vec3(100, 200, 301)));
 }
 
+TEST_CASE("pipeline: the volume ladder ends with its first factor without Gmsh's optimizer") {
+  // Gmsh's optimizer can stop on a valid tetrahedralization (block.stp at 0.05
+  // after session 19's slides: "A deleted triangle is a neighbor of a non
+  // deleted triangle" at 1e-7, boundary recovery failing at 1e-6 and 1e-5).
+  const std::vector<double> ladder = defaultVolumeRandomFactors();
+  const std::vector<VolumeTry> tries = volumeLadder({}, {});
+  REQUIRE(tries.size() == ladder.size() + 1);
+  for (std::size_t i = 0; i < ladder.size(); ++i) {
+    CHECK(tries[i].factor == ladder[i]);
+    CHECK(tries[i].optimize);
+  }
+  CHECK(tries.back().factor == ladder.front());
+  CHECK_FALSE(tries.back().optimize);
+  // A factor the user gives, or the caller's own, is tried as it is, alone.
+  const std::vector<VolumeTry> user = volumeLadder({}, {{"Mesh.RandomFactor3D", 2e-7}});
+  REQUIRE(user.size() == 1);
+  CHECK(user[0].factor == 2e-7);
+  CHECK(user[0].optimize);
+  const std::vector<VolumeTry> given = volumeLadder({1e-8, 1e-7}, {});
+  REQUIRE(given.size() == 2);
+  CHECK(given[1].factor == 1e-7);
+  CHECK(given[1].optimize);
+}
+
 // Gmsh's boundary recovery fails on our pump_carter mesh at Mesh.RandomFactor3D
 // 1e-8 and meshes it at 1e-7 (measured with Gmsh 4.8.4, --relative-size 0.05):
 // the second try, in a new child process, has to mesh although the first left
@@ -695,6 +719,28 @@ TEST_CASE("pipeline: narrow CAD corners give up their first curve nodes, within 
   // was allowed. So nothing is taken off, and its faces stay below (next test).
   const CadRemeshSummary t20 = remeshAtDefault("t20_data.step", dir);
   CHECK(t20.cornerWidening.edits == 0);
+}
+
+TEST_CASE("pipeline: curve nodes slide along their curves to stagger a wedge strip's needles") {
+  // crankarm's faces 11, 14 and 22 are strips between two curves that narrow
+  // to a corner; after the patch stage and the narrow-corner rounds they had
+  // 2, 1 and 1 triangles below 15 degrees with their three corners on the
+  // curves, where the nodes of the two sides faced each other across the
+  // strip (measured, session 19). Sliding those nodes along their curves, in
+  // both patches of each curve, staggers them.
+  const fs::path dir = test::scratchDir("curve_slides");
+  GmshSession session(0);
+  const CadRemeshSummary crankarm = remeshAtDefault("crankarm.brep", dir);
+  CHECK(crankarm.curveSlides.moved > 0);
+  CHECK(crankarm.curveSlides.moved <= crankarm.curveSlides.nodes);
+  for (const int tag : {11, 14, 22}) {
+    CAPTURE(tag);
+    const CadPatchSummary* p = patchOf(crankarm, tag);
+    REQUIRE(p);
+    CHECK(p->qualityReached);
+    CHECK(p->bad.onCurves == 0);
+    CHECK(p->quality.inverted == 0);
+  }
 }
 
 TEST_CASE("pipeline: where a parametrization folds at a CAD point, MMG's hmin holds around it") {
