@@ -601,6 +601,21 @@ std::vector<CurveNodeAt> PatchJob::strandedCurveNodes(const RemeshOptions& optio
   return out;
 }
 
+std::vector<TriMesh::Index> PatchJob::sharpCornerPoints(const RemeshOptions& options) const {
+  const Metric6D metric(options.normalWeight());
+  const double badCos = options.badAngleCosine();
+  std::vector<TriMesh::Index> points;
+  for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f) {
+    if (!mesh_.faceAlive(f)) continue;
+    int corner = 0;
+    if (badKind(f, metric, badCos, &corner) == BadKind::kAtSharpCorner)
+      points.push_back(mesh_.faceVertices(f)[corner]);
+  }
+  std::sort(points.begin(), points.end());
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  return points;
+}
+
 TriMesh::Index PatchJob::chainVertexAt(int curve, const Vec3& x) const {
   const auto chain = chains_.find(curve);
   if (chain == chains_.end()) return TriMesh::kInvalid;

@@ -98,6 +98,10 @@ class PatchJob {
   // asked; none otherwise. No patch operation moves them (CurveNodeSlide).
   std::vector<CurveNodeAt> strandedCurveNodes(const RemeshOptions& options) const;
 
+  // The CAD points where a triangle has its smallest angle in a corner the
+  // quality asked does not count (BadTriangles::atSharpCorners), sorted.
+  std::vector<TriMesh::Index> sharpCornerPoints(const RemeshOptions& options) const;
+
   // The vertex of the chain along `curve` at x, or kInvalid (no such chain or
   // node, or the chain is a seam: its nodes are not on the patch's boundary).
   TriMesh::Index chainVertexAt(int curve, const Vec3& x) const;

@@ -722,9 +722,9 @@ TEST_CASE("pipeline: narrow CAD corners give up their first curve nodes, within 
 }
 
 TEST_CASE("pipeline: curve nodes slide along their curves to stagger a wedge strip's needles") {
-  // crankarm's faces 11, 14 and 22 are strips between two curves that narrow
+  // crankarm's faces 11, 14, 19 and 22 are strips between two curves that narrow
   // to a corner; after the patch stage and the narrow-corner rounds they had
-  // 2, 1 and 1 triangles below 15 degrees with their three corners on the
+  // 2, 1, 1 and 1 triangles below 15 degrees with their three corners on the
   // curves, where the nodes of the two sides faced each other across the
   // strip (measured, session 19). Sliding those nodes along their curves, in
   // both patches of each curve, staggers them.
@@ -733,7 +733,10 @@ TEST_CASE("pipeline: curve nodes slide along their curves to stagger a wedge str
   const CadRemeshSummary crankarm = remeshAtDefault("crankarm.brep", dir);
   CHECK(crankarm.curveSlides.moved > 0);
   CHECK(crankarm.curveSlides.moved <= crankarm.curveSlides.nodes);
-  for (const int tag : {11, 14, 22}) {
+  // Face 19's needle is beside its sharp corner: sliding the corner's first
+  // nodes changes the excused corner triangle's angle, and counting that angle
+  // in the objective refused the moves (one needle left).
+  for (const int tag : {11, 14, 19, 22}) {
     CAPTURE(tag);
     const CadPatchSummary* p = patchOf(crankarm, tag);
     REQUIRE(p);
