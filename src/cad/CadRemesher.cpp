@@ -279,6 +279,13 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
       });
   summary.curveSlides =
       gmshCall("the curve node slides", [&] { return slideCurveNodes(jobs, targets, used); });
+  // Last, where the quality asked is still missed: the rescue counting bad triangles.
+  parallelFor(jobs.size(), threads, [&](std::size_t i) {
+    gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] {
+      if (jobs[i]->belowQualityAsked(used))
+        stats[i] += rescueCountingBad(jobs[i]->mesh(), jobs[i]->surface(), used);
+    });
+  });
   const CornerRepairCounts& repair = summary.cornerRepair;
   const CornerRepairCounts& widened = summary.cornerWidening;
   summary.patchSeconds = since(t);

@@ -575,22 +575,30 @@ std::vector<CurveNodeAt> PatchJob::narrowCornerNodes(const RemeshOptions& option
   return out;
 }
 
-std::vector<CurveNodeAt> PatchJob::strandedCurveNodes(const RemeshOptions& options) const {
+bool PatchJob::belowQualityAsked(const RemeshOptions& options) const {
   const Metric6D metric(options.normalWeight());
   const double badCos = options.badAngleCosine();
   long good = 0, total = 0, forced = 0;
-  std::vector<TriMesh::Index> stranded;
   for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f) {
     if (!mesh_.faceAlive(f)) continue;
     ++total;
     const BadKind kind = badKind(f, metric, badCos, nullptr);
     if (kind == BadKind::kGood) ++good;
     if (kind == BadKind::kAtSharpCorner) ++forced;
-    if (kind != BadKind::kOnCurves) continue;
-    for (const TriMesh::Index v : mesh_.faceVertices(f))
-      if (!isCadPoint(v)) stranded.push_back(v);
   }
-  if (stranded.empty() || anglesReached(good, total, forced)) return {};
+  return !anglesReached(good, total, forced);
+}
+
+std::vector<CurveNodeAt> PatchJob::strandedCurveNodes(const RemeshOptions& options) const {
+  if (!belowQualityAsked(options)) return {};
+  const Metric6D metric(options.normalWeight());
+  const double badCos = options.badAngleCosine();
+  std::vector<TriMesh::Index> stranded;
+  for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f)
+    if (mesh_.faceAlive(f) && badKind(f, metric, badCos, nullptr) == BadKind::kOnCurves)
+      for (const TriMesh::Index v : mesh_.faceVertices(f))
+        if (!isCadPoint(v)) stranded.push_back(v);
+  if (stranded.empty()) return {};
   std::sort(stranded.begin(), stranded.end());
   stranded.erase(std::unique(stranded.begin(), stranded.end()), stranded.end());
   std::vector<CurveNodeAt> out;

@@ -93,6 +93,10 @@ class PatchJob {
   // angles reach the quality asked.
   std::vector<CurveNodeAt> narrowCornerNodes(const RemeshOptions& options) const;
 
+  // Whether fewer than 99% of its triangles reach theta_min / 2, the triangles
+  // of sharp CAD corners not counted (the angles of qualityReached).
+  bool belowQualityAsked(const RemeshOptions& options) const;
+
   // The curve nodes (CAD points aside) of the triangles below theta_min / 2
   // whose three corners are curve nodes, when the patch is below the quality
   // asked; none otherwise. No patch operation moves them (CurveNodeSlide).

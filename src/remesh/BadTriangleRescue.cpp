@@ -28,19 +28,23 @@ constexpr double kNeedleLength = 2.0;  // the longest edge a needle's collapse m
 constexpr int kCapRounds = 3;          // rounds of splitBadCaps
 }  // namespace
 
+void PatchRemesher::collectRescueVertices() {
+  rescue_.clear();
+  for (Index f = 0; f < mesh_.faceSlots(); ++f) {
+    if (!mesh_.faceAlive(f)) continue;
+    const auto t = mesh_.faceVertices(f);
+    if (minAngleCosine(t[0], t[1], t[2]) <= cosHalfMinAngle_) continue;
+    for (const Index v : t)
+      if (!mesh_.isLocked(v) && !mesh_.isBoundaryVertex(v)) rescue_.push_back(v);
+  }
+  std::sort(rescue_.begin(), rescue_.end());
+  rescue_.erase(std::unique(rescue_.begin(), rescue_.end()), rescue_.end());
+}
+
 void PatchRemesher::rescueBadTriangles() {
   for (int sweep = 0; sweep < kSweeps; ++sweep) {
-    rescue_.clear();
-    for (Index f = 0; f < mesh_.faceSlots(); ++f) {
-      if (!mesh_.faceAlive(f)) continue;
-      const auto t = mesh_.faceVertices(f);
-      if (minAngleCosine(t[0], t[1], t[2]) <= cosHalfMinAngle_) continue;
-      for (const Index v : t)
-        if (!mesh_.isLocked(v) && !mesh_.isBoundaryVertex(v)) rescue_.push_back(v);
-    }
+    collectRescueVertices();
     if (rescue_.empty()) return;
-    std::sort(rescue_.begin(), rescue_.end());
-    rescue_.erase(std::unique(rescue_.begin(), rescue_.end()), rescue_.end());
     bool moved = false;
     for (const Index v : rescue_)
       if (mesh_.vertexAlive(v) && !mesh_.isLocked(v)) moved = raiseSmallestAngle(v) || moved;
@@ -86,11 +90,54 @@ double PatchRemesher::worstCosineAround(Index v, const Vec3& x, const Vec3& n) c
   return worst;
 }
 
+int PatchRemesher::badFacesAround(Index v, const Vec3& x, const Vec3& n) const {
+  int bad = 0;
+  mesh_.forEachOutgoing(v, [&](Index h) {
+    const Index b = mesh_.to(h), c = mesh_.from(TriMesh::prev(h));
+    if (metric_.minAngleCosine(x, n, mesh_.position(b), mesh_.normal(b), mesh_.position(c),
+                               mesh_.normal(c)) > cosHalfMinAngle_)
+      ++bad;
+  });
+  return bad;
+}
+
+// The patch stage's last resort on a patch below the quality asked, which counts
+// bad triangles: the rescue's walks with the ring's count of bad faces as the
+// first objective (the max-min walk can push a good face below theta_min / 2
+// while it raises the worst one), no needle collapses, and each sweep kept only
+// when the patch has fewer bad triangles and no more inverted faces after it.
+// On every patch, that objective traded two bad triangles of 10 degrees for one
+// of 3 (docs/method.md); here it runs only where the count decides.
+void PatchRemesher::rescueCountingBad() {
+  countFirst_ = true;
+  for (int sweep = 0; sweep < kSweeps; ++sweep) {
+    const auto [bad, inverted] = countBadFaces();
+    if (bad == 0) break;
+    collectRescueVertices();
+    if (rescue_.empty()) break;
+    capSavedMesh_ = mesh_;
+    capSavedCos_ = faceNormalCos_;
+    capSavedDirty_ = dirty_;
+    const RemeshStats savedStats = stats_;
+    for (const Index v : rescue_)
+      if (mesh_.vertexAlive(v) && !mesh_.isLocked(v)) raiseSmallestAngle(v);
+    const auto [badAfter, invertedAfter] = countBadFaces();
+    if (badAfter < bad && invertedAfter <= inverted) continue;
+    mesh_ = capSavedMesh_;
+    faceNormalCos_ = capSavedCos_;
+    dirty_ = capSavedDirty_;
+    stats_ = savedStats;
+    break;
+  }
+  countFirst_ = false;
+}
+
 bool PatchRemesher::raiseSmallestAngle(Index v) {
   const TriMesh::Vertex start = mesh_.vertex(v);
   if (start.n.squaredNorm() == 0.0) return false;  // a conical point: no tangent plane
   double worst = worstCosineAround(v, start.x, start.n);
   if (worst <= cosHalfMinAngle_) return false;
+  int bad = countFirst_ ? badFacesAround(v, start.x, start.n) : 0;
   double shortest = INFINITY;
   mesh_.forEachOutgoing(v, [&](Index h) {
     shortest = std::min(shortest, (mesh_.position(mesh_.to(h)) - start.x).norm());
@@ -107,6 +154,7 @@ bool PatchRemesher::raiseSmallestAngle(Index v) {
     const Vec3 e2 = n.cross(e1);
     SurfacePoint best;
     double bestWorst = worst - kGain;
+    int bestBad = bad;
     bool found = false;
     for (int d = 0; d < kDirections; ++d) {
       const double phi = 2.0 * kPi * d / kDirections;
@@ -115,8 +163,10 @@ bool PatchRemesher::raiseSmallestAngle(Index v) {
       if (q.trimmed || q.n.squaredNorm() == 0.0) continue;
       if (landsOnNeighbour(v, q.x)) continue;
       const double w = worstCosineAround(v, q.x, q.n);
-      if (w < bestWorst) {
+      const int b = countFirst_ ? badFacesAround(v, q.x, q.n) : 0;
+      if (b < bestBad || (b == bestBad && w < bestWorst)) {
         bestWorst = w;
+        bestBad = b;
         best = q;
         found = true;
       }
@@ -136,6 +186,7 @@ bool PatchRemesher::raiseSmallestAngle(Index v) {
     }
     at = best;
     worst = bestWorst;
+    bad = bestBad;
     if (worst <= cosHalfMinAngle_) break;  // good enough: no longer bad
   }
   if ((at.x - start.x).squaredNorm() == 0.0) return false;

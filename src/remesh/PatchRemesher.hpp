@@ -25,6 +25,8 @@ class PatchRemesher {
 
   void sampling();    // SAMPLING, Fig. 7
   void optimizing();  // OPTIMIZING, Fig. 8
+  // For a patch still below the quality asked (BadTriangleRescue.cpp).
+  void rescueCountingBad();
   const RemeshStats& stats() const { return stats_; }
 
   // Lawson-like flips of Fig. 5 on the edges pushed by pushEdge / pushLinkEdges.
@@ -83,6 +85,10 @@ class PatchRemesher {
   bool raiseSmallestAngle(Index v);
   bool collapseNeedle(Index f);
   double worstCosineAround(Index v, const Vec3& x, const Vec3& n) const;
+  // v's faces with v at (x, n) below theta_min / 2 (rescueCountingBad's objective).
+  int badFacesAround(Index v, const Vec3& x, const Vec3& n) const;
+  void collectRescueVertices();  // rescue_: the free vertices of the bad triangles
+  bool countFirst_ = false;      // raiseSmallestAngle: fewer bad faces first, then the worst
 
   // ---- local target lengths (SizeField.cpp) -----------------------------------
   void initSizes();

@@ -36,6 +36,12 @@ RemeshStats remeshPatch(TriMesh& mesh, const Surface& surface, const RemeshOptio
   return stats;
 }
 
+RemeshStats rescueCountingBad(TriMesh& mesh, const Surface& surface, const RemeshOptions& options) {
+  PatchRemesher remesher(mesh, surface, options);
+  remesher.rescueCountingBad();
+  return remesher.stats();
+}
+
 RemeshStats flipAllEdges(TriMesh& mesh, const Surface& surface, const RemeshOptions& options) {
   PatchRemesher remesher(mesh, surface, options);
   remesher.flipAllEdges();

@@ -14,6 +14,10 @@ namespace remesh6d {
 // split or flipped. Vertices must carry their surface normal and parameters.
 RemeshStats remeshPatch(TriMesh& mesh, const Surface& surface, const RemeshOptions& options);
 
+// The rescue of bad triangles once more on a patch below the quality asked, with
+// their count as its first objective (PatchRemesher::rescueCountingBad).
+RemeshStats rescueCountingBad(TriMesh& mesh, const Surface& surface, const RemeshOptions& options);
+
 // FLIPEDGES (Fig. 5) alone, with every unlocked edge of the mesh on its stack.
 RemeshStats flipAllEdges(TriMesh& mesh, const Surface& surface, const RemeshOptions& options);
 

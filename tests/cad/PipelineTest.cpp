@@ -773,6 +773,23 @@ TEST_CASE("pipeline: where a parametrization folds at a CAD point, MMG's hmin ho
   }
 }
 
+TEST_CASE("pipeline: a patch still below the quality asked gets the rescue that counts") {
+  // capot.brep's surface 15 (595 triangles) kept 6 below 15 degrees next to its
+  // folded corner, one more than the quality asked allows: the max-min walks of
+  // the rescue raise the worst angle of a ring, not the number of good ones.
+  // Walks that lower the ring's count first, kept only when the patch has fewer
+  // bad triangles, bring it to 5 or fewer (measured, session 19).
+  const fs::path dir = test::scratchDir("rescue_counting");
+  GmshSession session(0);
+  const CadRemeshSummary capot = remeshAtDefault("capot.brep", dir);
+  const CadPatchSummary* p = patchOf(capot, 15);
+  REQUIRE(p);
+  CHECK(p->qualityReached);
+  CHECK(p->quality.inverted == 0);
+  CHECK(capot.degraded.empty());
+  CHECK(capot.minAngleDeg > 0.66);  // the folded corner's 0.66 degrees, as before
+}
+
 TEST_CASE("pipeline: an open shell's border follows its turning in the face") {
   // capot.brep is an open shell. Its border curves bend inside their faces,
   // which no face's normal sees: at the default options their chords were up
