@@ -115,18 +115,12 @@ void PatchRemesher::rescueCountingBad() {
     if (bad == 0) break;
     collectRescueVertices();
     if (rescue_.empty()) break;
-    capSavedMesh_ = mesh_;
-    capSavedCos_ = faceNormalCos_;
-    capSavedDirty_ = dirty_;
-    const RemeshStats savedStats = stats_;
+    saveRound();
     for (const Index v : rescue_)
       if (mesh_.vertexAlive(v) && !mesh_.isLocked(v)) raiseSmallestAngle(v);
     const auto [badAfter, invertedAfter] = countBadFaces();
     if (badAfter < bad && invertedAfter <= inverted) continue;
-    mesh_ = capSavedMesh_;
-    faceNormalCos_ = capSavedCos_;
-    dirty_ = capSavedDirty_;
-    stats_ = savedStats;
+    restoreRound();
     break;
   }
   countFirst_ = false;
@@ -220,11 +214,7 @@ void PatchRemesher::splitBadCaps() {
   for (int round = 0; round < kCapRounds; ++round) {
     const auto [bad, inverted] = countBadFaces();
     if (bad == 0) return;
-    capSavedMesh_ = mesh_;
-    capSavedCos_ = faceNormalCos_;
-    capSavedSize_ = size_;
-    capSavedDirty_ = dirty_;
-    const RemeshStats savedStats = stats_;
+    saveRound();
     long splits = 0;
     const Index slots = mesh_.faceSlots();  // the faces the splits make wait for the next round
     for (Index f = 0; f < slots; ++f) {
@@ -241,11 +231,7 @@ void PatchRemesher::splitBadCaps() {
     rescueBadTriangles();
     const auto [badAfter, invertedAfter] = countBadFaces();
     if (badAfter < bad && invertedAfter <= inverted) continue;
-    mesh_ = capSavedMesh_;
-    faceNormalCos_ = capSavedCos_;
-    size_ = capSavedSize_;
-    dirty_ = capSavedDirty_;
-    stats_ = savedStats;
+    restoreRound();
     return;
   }
 }

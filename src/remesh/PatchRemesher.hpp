@@ -156,10 +156,29 @@ class PatchRemesher {
     dirty_[v] = 1;
   }
   std::vector<double> size_;  // per vertex slot; empty: L everywhere
-  // splitBadCaps' state before a round, to go back to (kept to reuse their memory).
-  TriMesh capSavedMesh_;
-  std::vector<double> capSavedCos_, capSavedSize_;
-  std::vector<std::uint8_t> capSavedDirty_;
+  // The state before a round of splitBadCaps or rescueCountingBad, to go back to
+  // (kept to reuse its memory).
+  struct SavedRound {
+    TriMesh mesh;
+    std::vector<double> cos, size;
+    std::vector<std::uint8_t> dirty;
+    RemeshStats stats;
+  };
+  SavedRound savedRound_;
+  void saveRound() {
+    savedRound_.mesh = mesh_;
+    savedRound_.cos = faceNormalCos_;
+    savedRound_.size = size_;
+    savedRound_.dirty = dirty_;
+    savedRound_.stats = stats_;
+  }
+  void restoreRound() {
+    mesh_ = savedRound_.mesh;
+    faceNormalCos_ = savedRound_.cos;
+    size_ = savedRound_.size;
+    dirty_ = savedRound_.dirty;
+    stats_ = savedRound_.stats;
+  }
   RemeshStats stats_;
 };
 

@@ -837,9 +837,10 @@ TEST_CASE("pipeline: a patch below the quality asked says where its bad triangle
   // t20_data's faces 2 and 10-14 meet an arc at a 3-degree corner and run
   // nearly tangent to it: at the default options each has 2 triangles in such
   // corners and 8 with their three corners on the two curves, none inside
-  // (measured). capot's surface 15 has them inside, near its two folded corners
-  // (and so had its mirror, surface 17, until its border curves followed their
-  // turning in session 16).
+  // (measured). fridge_opened's surface 37, a quarter torus at a corner of the
+  // body, has them inside, in the band beside its outer curve (docs/method.md,
+  // "Where the bad triangles are"; capot's surface 15 was the example until the
+  // rescue that counts brought it to the quality asked in session 19).
   const fs::path dir = test::scratchDir("bad_triangles");
   GmshSession session(0);
   const CadRemeshSummary t20 = remeshAtDefault("t20_data.step", dir);
@@ -851,11 +852,11 @@ TEST_CASE("pipeline: a patch below the quality asked says where its bad triangle
     CHECK(p.bad.onCurves >= 1);
     CHECK(p.bad.inside == 0);
   }
-  const CadRemeshSummary capot = remeshAtDefault("capot.brep", dir);
-  const CadPatchSummary* surface15 = patchOf(capot, 15);
-  REQUIRE(surface15);
-  CHECK(!surface15->qualityReached);
-  CHECK(surface15->bad.inside > surface15->bad.atSharpCorners + surface15->bad.onCurves);
+  const CadRemeshSummary fridge = remeshAtDefault("fridge_opened.brep", dir);
+  const CadPatchSummary* surface37 = patchOf(fridge, 37);
+  REQUIRE(surface37);
+  CHECK(!surface37->qualityReached);
+  CHECK(surface37->bad.inside > surface37->bad.atSharpCorners + surface37->bad.onCurves);
 
   // The triangle a CAD corner forces does not hold its patch below the quality:
   // hammer.iges's faces 11 and 17 have 5 triangles each, one of them alone in a
