@@ -279,6 +279,31 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
       });
   summary.curveSlides =
       gmshCall("the curve node slides", [&] { return slideCurveNodes(jobs, targets, used); });
+  // The halved edges' new nodes: a strip (a patch below the quality asked)
+  // takes them into its mesh as it is, with FLIPEDGES after, since remeshing a
+  // strip narrower than its size field fills it with interior needles (hammer's
+  // face 9: 7 bad triangles -> 61); the patches on the curves' other sides are
+  // remeshed, since the nodes left as they come make fans of needles there.
+  summary.strandSplits = splitStrandedNeedles(
+      jobs, targets, model, used, threads, stats, kept, [&](const auto& which) {
+        std::vector<char> strip(which.size());
+        parallelFor(which.size(), threads, [&](std::size_t w) {
+          strip[w] = gmshCall("surface " + std::to_string(jobs[which[w]]->patch().tag),
+                              [&] { return jobs[which[w]]->belowQualityAsked(used); });
+        });
+        conformAll(which);
+        std::vector<std::size_t> others;
+        for (std::size_t w = 0; w < which.size(); ++w)
+          if (!strip[w]) others.push_back(which[w]);
+        remeshAll(others);
+        parallelFor(which.size(), threads, [&](std::size_t w) {
+          const std::size_t i = which[w];
+          if (!strip[w]) return;
+          stats[i] += gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] {
+            return flipAllEdges(jobs[i]->mesh(), jobs[i]->surface(), used);
+          });
+        });
+      });
   // Last, where the quality asked is still missed: the rescue counting bad triangles.
   parallelFor(jobs.size(), threads, [&](std::size_t i) {
     gmshCall("surface " + std::to_string(jobs[i]->patch().tag), [&] {
@@ -311,6 +336,11 @@ CadRemeshSummary remeshCadFile(const std::string& input, const std::string& outp
               ? "; narrow corners: " + std::to_string(widened.edits) +
                     " curve nodes taken off in " + std::to_string(widened.rounds) + " rounds, " +
                     std::to_string(widened.undone) + " undone"
+              : "") +
+         (summary.strandSplits.edits > 0
+              ? "; stranded needles: " + std::to_string(summary.strandSplits.edits) +
+                    " curve edges halved in " + std::to_string(summary.strandSplits.rounds) +
+                    " rounds"
               : "") +
          (summary.curveSlides.moved > 0
               ? "; curve nodes slid: " + std::to_string(summary.curveSlides.moved) + " of " +

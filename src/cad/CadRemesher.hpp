@@ -68,6 +68,7 @@ struct CadRemeshSummary {
   RemeshStats stats;
   CornerRepairCounts cornerRepair;
   CornerRepairCounts cornerWidening;  // widenNarrowCorners: `splits` are nodes taken off
+  CornerRepairCounts strandSplits;    // splitStrandedNeedles
   CurveSlideCounts curveSlides;       // slideCurveNodes
   int threads = 1;
   double loadSeconds = 0, initialMeshSeconds = 0, extractSeconds = 0, curveSeconds = 0,

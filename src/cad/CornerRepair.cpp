@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <map>
+#include <numeric>
 #include <set>
 #include <stdexcept>
 #include <string>
 
+#include "cad/CurveNodeSlide.hpp"
 #include "cad/GmshCurve.hpp"
 #include "cad/GmshSession.hpp"
 #include "cad/ParallelFor.hpp"
@@ -22,6 +24,7 @@ namespace {
 struct PatchMeasure {
   long inverted = -1, crossings = -1;  // -1: not measured yet
   long bad = 0;
+  bool below = false;  // below the quality asked (measured with `bad`)
   bool foldsMore(const PatchMeasure& o) const {
     return inverted > o.inverted || crossings > o.crossings;
   }
@@ -36,6 +39,15 @@ struct RepairKind {
   std::function<std::vector<Edit>(std::size_t)> find;
   std::function<bool(const Edit&, CurveTargets&)> apply;
   bool fewerBad = false;
+  // With fewerBad: a patch may get more bad triangles as long as it stays at
+  // the quality asked (the new curve nodes of a strip land on its neighbours).
+  bool neighboursMayGainBad = false;
+  // Verdicts per group of patches joined by the curves a round edited, not
+  // for the whole round.
+  bool groupwise = false;
+  // After the rerun, before the verdicts: what else may mend the patches
+  // along the curves edited (and only those curves).
+  std::function<void(const std::set<int>& edited)> polish;
 };
 
 // The rounds of a repair, each kept or undone whole (repairCornerNeedles).
@@ -51,6 +63,7 @@ void runRounds(const RepairKind<Edit>& kind, std::vector<std::unique_ptr<PatchJo
       if (kind.fewerBad) {
         const BadTriangles b = jobs[i]->badTriangles(options);  // queries the CAD curves
         f.bad = b.onCurves + b.inside;
+        f.below = jobs[i]->belowQualityAsked(options);
       }
       return summarizeQuality(jobs[i]->mesh(), options.normalWeight(), options.targetLength,
                               &jobs[i]->surface(), options.inversionAngleDeg)
@@ -61,23 +74,47 @@ void runRounds(const RepairKind<Edit>& kind, std::vector<std::unique_ptr<PatchJo
   };
   std::set<int> frozen;
   std::vector<PatchMeasure> measured(jobs.size());  // each patch as its last kept round left it
-  while (counts.rounds < kCornerRepairRounds && counts.undone < kCornerRepairRounds) {
+  // Groupwise, a round can keep some groups and undo others: the frozen curves
+  // end it, within as many rounds in all as the whole-round kinds allow.
+  for (int round = 0;
+       counts.rounds < kCornerRepairRounds &&
+       (kind.groupwise ? round < 2 * kCornerRepairRounds : counts.undone < kCornerRepairRounds);
+       ++round) {
     std::vector<std::vector<Edit>> found(jobs.size());
     parallelFor(jobs.size(), threads, [&](std::size_t i) { found[i] = kind.find(i); });
     const CurveTargets before = targets;
-    std::set<int> edited;
-    long edits = 0;
+    std::map<int, long> editsOn;  // per curve edited
     for (const auto& list : found)
-      for (const Edit& e : list) {
-        if (frozen.count(e.curve) || !kind.apply(e, targets)) continue;
-        edited.insert(e.curve);
-        ++edits;
-      }
-    if (edited.empty()) break;
+      for (const Edit& e : list)
+        if (!frozen.count(e.curve) && kind.apply(e, targets)) ++editsOn[e.curve];
+    if (editsOn.empty()) break;
+    std::set<int> edited;
+    for (const auto& [curve, n] : editsOn) edited.insert(curve);
     std::vector<std::size_t> rerunPatches;
     for (std::size_t i = 0; i < jobs.size(); ++i)
       if (std::any_of(edited.begin(), edited.end(), [&](int c) { return jobs[i]->hasChain(c); }))
         rerunPatches.push_back(i);
+    // The verdicts: the whole round, or each group of patches joined by the
+    // curves edited (kind.groupwise), so that a fold far away does not undo a
+    // strip that got better.
+    std::vector<std::size_t> group(rerunPatches.size(), 0);
+    if (kind.groupwise) {
+      std::iota(group.begin(), group.end(), std::size_t{0});
+      const std::function<std::size_t(std::size_t)> root = [&](std::size_t w) {
+        return group[w] == w ? w : group[w] = root(group[w]);
+      };
+      for (const int c : edited) {
+        std::size_t first = rerunPatches.size();
+        for (std::size_t w = 0; w < rerunPatches.size(); ++w) {
+          if (!jobs[rerunPatches[w]]->hasChain(c)) continue;
+          if (first == rerunPatches.size())
+            first = root(w);
+          else
+            group[root(w)] = first;
+        }
+      }
+      for (std::size_t w = 0; w < group.size(); ++w) group[w] = root(w);
+    }
     std::vector<PatchJob::Saved> saved(rerunPatches.size());
     parallelFor(rerunPatches.size(), threads, [&](std::size_t w) {
       saved[w] = jobs[rerunPatches[w]]->save();
@@ -86,14 +123,19 @@ void runRounds(const RepairKind<Edit>& kind, std::vector<std::unique_ptr<PatchJo
     });
     const std::vector<RemeshStats> statsBefore = stats;
     const std::vector<long> keptBefore = kept;
-    // A round is undone when it folds a patch, when a patch kept a node that
-    // changes a curve no one edited (its other patch would not follow: a crack),
-    // or when it throws; the curves of the patches involved are edited no more.
+    // A group is undone when it folds a patch, when one of its patches kept a
+    // node that does not conform to the targets, or when its bad triangles are
+    // not fewer (kind.fewerBad); the round, when a patch kept a node that
+    // changes a curve no one edited (its other patch would not follow: a
+    // crack), or when it throws. The curves of the patches involved are edited
+    // no more.
     std::vector<char> bad(rerunPatches.size(), 0);
     std::vector<PatchMeasure> after(rerunPatches.size());
     bool failed = false;
+    std::set<std::size_t> failedGroups, notFewer;
     try {
       rerun(rerunPatches);
+      if (kind.polish) kind.polish(edited);
       parallelFor(rerunPatches.size(), threads, [&](std::size_t w) {
         const std::size_t i = rerunPatches[w];
         after[w] = measure(i);
@@ -105,58 +147,70 @@ void runRounds(const RepairKind<Edit>& kind, std::vector<std::unique_ptr<PatchJo
       };
       for (const auto& [tag, nodes] : targets)
         if (!edited.count(tag) && !same(nodes, before.at(tag))) failed = true;
-      if (kind.fewerBad) {
-        long badBefore = 0, badAfter = 0;
-        for (std::size_t w = 0; w < rerunPatches.size(); ++w) {
-          badBefore += measured[rerunPatches[w]].bad;
-          badAfter += after[w].bad;
-          if (after[w].bad > measured[rerunPatches[w]].bad) bad[w] = 1;
+      std::map<std::size_t, std::pair<long, long>> badOf;  // per group: before, after
+      for (std::size_t w = 0; w < rerunPatches.size(); ++w) {
+        const PatchMeasure& was = measured[rerunPatches[w]];
+        if (kind.fewerBad) {
+          badOf[group[w]].first += was.bad;
+          badOf[group[w]].second += after[w].bad;
+          if (after[w].bad > was.bad &&
+              !(kind.neighboursMayGainBad && !was.below && !after[w].below))
+            bad[w] = 1;
         }
-        if (badAfter >= badBefore) failed = true;
+        if (bad[w]) failedGroups.insert(group[w]);
       }
+      for (const auto& [g, counted] : badOf)
+        if (counted.second >= counted.first) {
+          failedGroups.insert(g);
+          notFewer.insert(g);
+        }
     } catch (const std::exception&) {
       failed = true;
     }
-    if (!failed && std::none_of(bad.begin(), bad.end(), [](char b) { return b != 0; })) {
-      for (std::size_t w = 0; w < rerunPatches.size(); ++w) measured[rerunPatches[w]] = after[w];
-      counts.edits += edits;
-      ++counts.rounds;
-      continue;
-    }
-    ++counts.undone;
+    if (failed)
+      for (const std::size_t g : group) failedGroups.insert(g);
+    // In a group undone only for a patch that folds or has more bad triangles,
+    // only that patch's curves are frozen: the others may try again without it.
+    std::set<std::size_t> flaggedGroups;
+    for (std::size_t w = 0; w < rerunPatches.size(); ++w)
+      if (bad[w] && !notFewer.count(group[w])) flaggedGroups.insert(group[w]);
+    bool keptAny = false;
+    std::set<int> undoneCurves;
     for (std::size_t w = 0; w < rerunPatches.size(); ++w) {
-      if (bad[w] || failed)
-        for (const int c : jobs[rerunPatches[w]]->patch().curves) frozen.insert(c);
-      jobs[rerunPatches[w]]->restore(std::move(saved[w]));
+      const std::size_t i = rerunPatches[w];
+      if (!failedGroups.count(group[w])) {
+        measured[i] = after[w];
+        keptAny = true;
+        continue;
+      }
+      // A patch of a failed group: its curves are edited no more, and every
+      // edited curve it has is restored (all of them are in its group).
+      if (bad[w] || failed || !flaggedGroups.count(group[w]))
+        for (const int c : jobs[i]->patch().curves) frozen.insert(c);
+      for (const int c : jobs[i]->patch().curves)
+        if (edited.count(c)) undoneCurves.insert(c);
+      jobs[i]->restore(std::move(saved[w]));
+      stats[i] = statsBefore[i];
+      kept[i] = keptBefore[i];
     }
-    targets = before;
-    stats = statsBefore;
-    kept = keptBefore;
+    if (failed)
+      targets = before;
+    else
+      for (const int c : undoneCurves) targets[c] = before.at(c);
+    for (const auto& [curve, n] : editsOn)
+      if (!undoneCurves.count(curve)) counts.edits += n;
+    if (keptAny) ++counts.rounds;
+    if (!failedGroups.empty()) ++counts.undone;
   }
 }
 
-}  // namespace
-
-CornerRepairCounts repairCornerNeedles(
-    std::vector<std::unique_ptr<PatchJob>>& jobs, CurveTargets& targets, const CadModelData& model,
-    const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
-    std::vector<long>& kept, const std::function<void(const std::vector<std::size_t>&)>& rerun) {
+// Splits a curve edge of the targets at the curve's point nearest its middle;
+// false when the edge is no longer one of the targets.
+std::function<bool(const CurveEdgeSplit&, CurveTargets&)> curveEdgeSplitter(
+    const CadModelData& model) {
   std::map<int, const CadCurve*> curveByTag;
   for (const CadCurve& c : model.curves) curveByTag[c.tag] = &c;
-  CornerRepairCounts counts;
-  RepairKind<CurveEdgeSplit> needles;
-  // The angles alone: a patch's inverted triangles are no needle to split.
-  // Triangles forced by a narrow CAD corner are not set aside here, as they
-  // are in the patch's verdict: the rounds, and so the meshes, stay those
-  // measured before that rule (session 12); needleCurveEdges only splits a
-  // first edge longer than twice the finest at its point anyway.
-  needles.find = [&](std::size_t i) {
-    const auto angles = faceMinAngles(jobs[i]->mesh(), options.normalWeight());
-    if (qualityReached(QualitySummary{}, angles, options.minAngleDeg))
-      return std::vector<CurveEdgeSplit>{};
-    return jobs[i]->needleCurveEdges(options);
-  };
-  needles.apply = [&](const CurveEdgeSplit& e, CurveTargets& t) {
+  return [curveByTag](const CurveEdgeSplit& e, CurveTargets& t) {
     const auto curve = t.find(e.curve);
     if (curve == t.end() || curve->second.size() < 2) return false;
     std::vector<CurveNode>& target = curve->second;
@@ -173,7 +227,56 @@ CornerRepairCounts repairCornerNeedles(
     target.insert(at, CurveNode{mid.x, mid.t});
     return true;
   };
+}
+
+}  // namespace
+
+CornerRepairCounts repairCornerNeedles(
+    std::vector<std::unique_ptr<PatchJob>>& jobs, CurveTargets& targets, const CadModelData& model,
+    const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
+    std::vector<long>& kept, const std::function<void(const std::vector<std::size_t>&)>& rerun) {
+  CornerRepairCounts counts;
+  RepairKind<CurveEdgeSplit> needles;
+  // The angles alone: a patch's inverted triangles are no needle to split.
+  // Triangles forced by a narrow CAD corner are not set aside here, as they
+  // are in the patch's verdict: the rounds, and so the meshes, stay those
+  // measured before that rule (session 12); needleCurveEdges only splits a
+  // first edge longer than twice the finest at its point anyway.
+  needles.find = [&](std::size_t i) {
+    const auto angles = faceMinAngles(jobs[i]->mesh(), options.normalWeight());
+    if (qualityReached(QualitySummary{}, angles, options.minAngleDeg))
+      return std::vector<CurveEdgeSplit>{};
+    return jobs[i]->needleCurveEdges(options);
+  };
+  needles.apply = curveEdgeSplitter(model);
   runRounds(needles, jobs, targets, options, threads, stats, kept, rerun, counts);
+  return counts;
+}
+
+CornerRepairCounts splitStrandedNeedles(
+    std::vector<std::unique_ptr<PatchJob>>& jobs, CurveTargets& targets, const CadModelData& model,
+    const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
+    std::vector<long>& kept, const std::function<void(const std::vector<std::size_t>&)>& rerun) {
+  CornerRepairCounts counts;
+  RepairKind<CurveEdgeSplit> strands;
+  // The new nodes land on the patches on the curve's other side too: a round is
+  // kept only when it leaves fewer bad triangles, and none more in any patch
+  // but those that stay at the quality asked.
+  strands.fewerBad = true;
+  strands.neighboursMayGainBad = true;
+  strands.groupwise = true;
+  // Halved edges across a strip face each other as often as not: the slides
+  // stagger them before the count (not counted in the slides' own counts, since
+  // a group may be undone after them).
+  strands.polish = [&](const std::set<int>& edited) {
+    gmshCall("the curve node slides", [&] { slideCurveNodes(jobs, targets, options, &edited); });
+  };
+  strands.find = [&](std::size_t i) {
+    return gmshCall("surface " + std::to_string(jobs[i]->patch().tag),
+                    [&] { return jobs[i]->strandedNeedleEdges(options); });
+  };
+  strands.apply = curveEdgeSplitter(model);
+  runRounds(strands, jobs, targets, options, threads, stats, kept, rerun, counts);
   return counts;
 }
 

@@ -49,4 +49,20 @@ CornerRepairCounts widenNarrowCorners(
     const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
     std::vector<long>& kept, const std::function<void(const std::vector<std::size_t>&)>& rerun);
 
+// After the curve node slides, on the patches below the quality asked: halves
+// the curve edges that PatchJob::strandedNeedleEdges finds (needles across a
+// strip narrower than its curve edges, every corner on a curve). `rerun` puts
+// the new nodes into every patch along the split curves (CadRemesher: the
+// strip flipped, the others remeshed); the curve node slides then run on the
+// split curves. The verdicts are per group of patches joined by the curves
+// split in a round: a group is kept when it has, in all, fewer triangles below
+// theta_min / 2, no new folds, and no patch with more of them unless that
+// patch stays at the quality asked; otherwise undone as in
+// repairCornerNeedles. At most kCornerRepairRounds rounds kept, twice as many
+// in all. Deterministic whatever `threads`.
+CornerRepairCounts splitStrandedNeedles(
+    std::vector<std::unique_ptr<PatchJob>>& jobs, CurveTargets& targets, const CadModelData& model,
+    const RemeshOptions& options, int threads, std::vector<RemeshStats>& stats,
+    std::vector<long>& kept, const std::function<void(const std::vector<std::size_t>&)>& rerun);
+
 }  // namespace remesh6d

@@ -137,16 +137,23 @@ bool sideOf(PatchJob& job, int curve, const std::vector<CurveNode>& nodes, std::
 // One pass over the stranded curve nodes of every patch; `touched` gets the
 // patches whose chain vertices moved.
 void slideRound(std::vector<std::unique_ptr<PatchJob>>& jobs, CurveTargets& targets,
-                const RemeshOptions& options, CurveSlideCounts& counts,
+                const RemeshOptions& options, const std::set<int>* curves, CurveSlideCounts& counts,
                 std::set<PatchJob*>& touched) {
   std::map<int, std::set<std::size_t>> candidates;  // curve -> node indices in targets
-  for (const auto& job : jobs)
+  for (const auto& job : jobs) {
+    // Only the patches along the curves asked: the verdict of every other one
+    // costs a pass over its faces.
+    if (curves &&
+        std::none_of(curves->begin(), curves->end(), [&](int c) { return job->hasChain(c); }))
+      continue;
     for (const CurveNodeAt& at : job->strandedCurveNodes(options)) {
+      if (curves && !curves->count(at.curve)) continue;
       const auto nodes = targets.find(at.curve);
       if (nodes == targets.end() || nodes->second.size() < 3) continue;
       for (std::size_t k = 1; k + 1 < nodes->second.size(); ++k)
         if (nodes->second[k].x == at.x) candidates[at.curve].insert(k);
     }
+  }
   if (candidates.empty()) return;
   std::map<int, std::vector<PatchJob*>> along;  // curve -> the patches with a chain on it
   std::map<const PatchJob*, std::vector<TriMesh::Index>> sharpCorners;
@@ -229,12 +236,13 @@ void slideRound(std::vector<std::unique_ptr<PatchJob>>& jobs, CurveTargets& targ
 }  // namespace
 
 CurveSlideCounts slideCurveNodes(std::vector<std::unique_ptr<PatchJob>>& jobs,
-                                 CurveTargets& targets, const RemeshOptions& options) {
+                                 CurveTargets& targets, const RemeshOptions& options,
+                                 const std::set<int>* curves) {
   CurveSlideCounts counts;
   for (int round = 0; round < kRounds; ++round) {
     const long before = counts.moved;
     std::set<PatchJob*> touched;
-    slideRound(jobs, targets, options, counts, touched);
+    slideRound(jobs, targets, options, curves, counts, touched);
     if (counts.moved == before) break;
     // A slid node can make a diagonal of the strip the wrong one: FLIPEDGES on
     // the patches it moved in, in the order of the jobs (the same result

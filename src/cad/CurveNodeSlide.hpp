@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <set>
 #include <vector>
 
 #include "cad/CornerRepairCounts.hpp"
@@ -27,7 +28,9 @@ namespace remesh6d {
 // stays conforming. Rounds (FLIPEDGES on the patches moved in between) while a
 // node moves. One node after the other, in the order of the curves and of
 // their nodes: the same result whatever the thread count.
+// With `curves`, only the nodes on those curves walk.
 CurveSlideCounts slideCurveNodes(std::vector<std::unique_ptr<PatchJob>>& jobs,
-                                 CurveTargets& targets, const RemeshOptions& options);
+                                 CurveTargets& targets, const RemeshOptions& options,
+                                 const std::set<int>* curves = nullptr);
 
 }  // namespace remesh6d

@@ -72,6 +72,10 @@ void splitPinchedVertices(std::vector<TriMesh::Vertex>& vertices,
 // edge there: the ratio that halving leaves between the edges along the curve.
 constexpr double kNeedleSideRatio = 2.0;
 
+// A stranded needle's curve edge is halved while longer than this many times the
+// needle's height on it (PatchJob::strandedNeedleEdges).
+constexpr double kStrandSideRatio = 2.0;
+
 // The retry of a patch whose triangles cross: splits may not make faces more
 // than the inversion angle less this (80 degrees at the default 90) off the
 // surface normal. With the stricter rule on every
@@ -454,17 +458,26 @@ double PatchJob::cornerCosine(TriMesh::Index point, TriMesh::Index a, TriMesh::I
   return std::clamp((pa + pb - ab) / (2.0 * std::sqrt(pa * pb)), -1.0, 1.0);
 }
 
-std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& options) const {
-  struct ChainEdge {
-    int curve;
-    std::size_t k;
-  };
-  std::map<std::pair<TriMesh::Index, TriMesh::Index>, ChainEdge> chainEdges;
+std::map<std::pair<TriMesh::Index, TriMesh::Index>, PatchJob::ChainEdge> PatchJob::chainEdges()
+    const {
+  std::map<std::pair<TriMesh::Index, TriMesh::Index>, ChainEdge> edges;
   for (const auto& [tag, chain] : chains_)
     for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
-      chainEdges[{chain[k], chain[k + 1]}] = ChainEdge{tag, k};
-      chainEdges[{chain[k + 1], chain[k]}] = ChainEdge{tag, k};
+      edges[{chain[k], chain[k + 1]}] = ChainEdge{tag, k};
+      edges[{chain[k + 1], chain[k]}] = ChainEdge{tag, k};
     }
+  return edges;
+}
+
+CurveEdgeSplit PatchJob::splitOf(const ChainEdge& e) const {
+  const auto& chain = chains_.at(e.curve);
+  const auto& ts = chainT_.at(e.curve);
+  return CurveEdgeSplit{e.curve, ts[e.k], ts[e.k + 1], mesh_.position(chain[e.k]),
+                        mesh_.position(chain[e.k + 1])};
+}
+
+std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& options) const {
+  const auto chainEdgeOf = chainEdges();
   const Metric6D metric(options.normalWeight());
   // Per corner: its shortest chain edge (6D).
   std::unordered_map<TriMesh::Index, double> finestChainEdge;
@@ -503,14 +516,40 @@ std::vector<CurveEdgeSplit> PatchJob::needleCurveEdges(const RemeshOptions& opti
         mismatch |= finest != finestChainEdge.end() && side > kNeedleSideRatio * finest->second;
       }
       if (!mismatch) continue;
-      const auto e = chainEdges.find({t[i], t[(i + 1) % 3]});
-      if (e == chainEdges.end()) continue;
-      const auto& chain = chains_.at(e->second.curve);
-      const auto& ts = chainT_.at(e->second.curve);
-      const std::size_t k = e->second.k;
-      out.push_back(CurveEdgeSplit{e->second.curve, ts[k], ts[k + 1], mesh_.position(chain[k]),
-                                   mesh_.position(chain[k + 1])});
+      const auto e = chainEdgeOf.find({t[i], t[(i + 1) % 3]});
+      if (e != chainEdgeOf.end()) out.push_back(splitOf(e->second));
     }
+  }
+  return out;
+}
+
+std::vector<CurveEdgeSplit> PatchJob::strandedNeedleEdges(const RemeshOptions& options) const {
+  if (!belowQualityAsked(options)) return {};
+  const auto chainEdgeOf = chainEdges();
+  const Metric6D metric(options.normalWeight());
+  const double badCos = options.badAngleCosine();
+  const double shortest = std::max(options.minEdgeLength, 1e-9 * options.targetLength);
+  std::vector<CurveEdgeSplit> out;
+  for (TriMesh::Index f = 0; f < mesh_.faceSlots(); ++f) {
+    if (!mesh_.faceAlive(f) || badKind(f, metric, badCos, nullptr) != BadKind::kOnCurves) continue;
+    const auto t = mesh_.faceVertices(f);
+    double l[3];
+    squaredSides(mesh_, metric, f, l);
+    // Heron, from the squared sides: 16 A^2.
+    const double area16 =
+        2.0 * (l[0] * l[1] + l[1] * l[2] + l[2] * l[0]) - (l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+    int longest = -1;
+    for (int i = 0; i < 3; ++i)
+      if (chainEdgeOf.count({t[i], t[(i + 1) % 3]}) && (longest < 0 || l[i] > l[longest]))
+        longest = i;
+    if (longest < 0) continue;
+    const double side = std::sqrt(l[longest]);
+    if (side < 2.0 * shortest) continue;  // both halves stay above the shortest edge
+    // The height over that side: 2 A / side. A zigzag across a strip of width w
+    // has no angle below 26 degrees while its curve edges are at most 2 w.
+    const double height = 0.5 * std::sqrt(std::max(0.0, area16)) / side;
+    if (side <= kStrandSideRatio * height) continue;
+    out.push_back(splitOf(chainEdgeOf.at({t[longest], t[(longest + 1) % 3]})));
   }
   return out;
 }

@@ -68,6 +68,15 @@ class PatchJob {
   // 411: 0.25 against 0.04).
   std::vector<CurveEdgeSplit> needleCurveEdges(const RemeshOptions& options) const;
 
+  // On a patch below the quality asked, the longest curve edge of each triangle
+  // below theta_min / 2 whose three corners are curve nodes, when it is more than
+  // twice (6D) the triangle's height on it: a strip or a wedge narrower than its
+  // curve edges (m6_screw's thread ends, 0.02 wide between curve edges of 0.03
+  // to 0.06), which the curve stage's clearance does not see (its curves share
+  // a CAD point) or its floor does not follow. None otherwise
+  // (splitStrandedNeedles).
+  std::vector<CurveEdgeSplit> strandedNeedleEdges(const RemeshOptions& options) const;
+
   // Balls of radius 2 hmin with that hmin, around the CAD points of the patch
   // where its parametrization folds: Su and Sv less than kFoldedSine from
   // parallel, neither vanishing (capot.brep's Bezier corners: 0.0013, 0.022 and
@@ -153,6 +162,13 @@ class PatchJob {
   // index in the face of its smallest angle's vertex when it is bad.
   enum class BadKind { kGood, kAtSharpCorner, kOnCurves, kInside };
   BadKind badKind(TriMesh::Index f, const Metric6D& metric, double badCos, int* corner) const;
+  // Each chain edge, both ways round: its curve and index along the chain.
+  struct ChainEdge {
+    int curve;
+    std::size_t k;
+  };
+  std::map<std::pair<TriMesh::Index, TriMesh::Index>, ChainEdge> chainEdges() const;
+  CurveEdgeSplit splitOf(const ChainEdge& e) const;
   // Whether v is the node of a CAD point (a corner of the patch).
   bool isCadPoint(TriMesh::Index v) const {
     const int tag = mesh_.vertex(v).tag;

@@ -51,6 +51,9 @@ void printSummary(std::ostream& out, const RunSummary& s) {
   if (s.widenedNodes + s.widenUndone > 0)
     out << "Info    : narrow corners: " << s.widenedNodes << " curve nodes taken off in "
         << s.widenRounds << " rounds, " << s.widenUndone << " undone\n";
+  if (s.strandSplits + s.strandUndone > 0)
+    out << "Info    : stranded needles: " << s.strandSplits << " curve edges split in "
+        << s.strandRounds << " rounds, " << s.strandUndone << " undone\n";
   if (s.slidNodes > 0)
     out << "Info    : curve nodes slid along their curves: " << s.slidNodes << " of "
         << s.slideNodes << " tried, in " << s.slideRounds << " rounds\n";
@@ -120,6 +123,8 @@ void writeJsonReport(const std::string& file, const std::string& path, const Run
         << ", \"rounds\": " << s.cornerRounds << ", \"rounds_undone\": " << s.cornerUndone
         << "},\n  \"narrow_corners\": {\"curve_nodes_taken_off\": " << s.widenedNodes
         << ", \"rounds\": " << s.widenRounds << ", \"rounds_undone\": " << s.widenUndone
+        << "},\n  \"stranded_needles\": {\"curve_edges_split\": " << s.strandSplits
+        << ", \"rounds\": " << s.strandRounds << ", \"rounds_undone\": " << s.strandUndone
         << "},\n  \"curve_slides\": {\"nodes_tried\": " << s.slideNodes
         << ", \"nodes_moved\": " << s.slidNodes << ", \"rounds\": " << s.slideRounds
         << "},\n  \"forced_corner_triangles\": " << s.forcedCornerTriangles << ",\n";

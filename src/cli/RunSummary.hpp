@@ -26,6 +26,8 @@ struct RunSummary {
   // CAD runs: curve nodes taken off at narrow CAD corners, rounds kept and undone.
   long widenedNodes = 0;
   int widenRounds = 0, widenUndone = 0;
+  long strandSplits = 0;
+  int strandRounds = 0, strandUndone = 0;
   long slideNodes = 0, slidNodes = 0;  // curve nodes tried, moved (cad/CurveNodeSlide)
   int slideRounds = 0;
   // CAD runs: triangles alone in a CAD corner narrower than theta_min / 2, which

@@ -125,6 +125,9 @@ int runCad(const CommandLine& cl) {
   s.widenedNodes = r.cornerWidening.edits;
   s.widenRounds = r.cornerWidening.rounds;
   s.widenUndone = r.cornerWidening.undone;
+  s.strandSplits = r.strandSplits.edits;
+  s.strandRounds = r.strandSplits.rounds;
+  s.strandUndone = r.strandSplits.undone;
   s.slideNodes = r.curveSlides.nodes;
   s.slidNodes = r.curveSlides.moved;
   s.slideRounds = r.curveSlides.rounds;

@@ -746,6 +746,29 @@ TEST_CASE("pipeline: curve nodes slide along their curves to stagger a wedge str
   }
 }
 
+TEST_CASE("pipeline: the curve edges of stranded needles are halved, strip by strip") {
+  // m6_screw's surfaces 7, 8, 23 and 27 end their threads in strips about 0.02
+  // wide between curve edges of 0.03 to 0.06: after the slides they had 6, 3,
+  // 12 and 12 triangles below 15 degrees with their three corners on curves,
+  // and were below the quality asked (measured, session 20). Halving those curve
+  // edges, with the neighbours remeshed and the strip's nodes slid again, each
+  // group of patches kept only when it has fewer bad triangles, brings them to
+  // the quality asked.
+  const fs::path dir = test::scratchDir("stranded_needles");
+  GmshSession session(0);
+  const CadRemeshSummary m6 = remeshAtDefault("m6_screw.step", dir);
+  CHECK(m6.strandSplits.edits > 0);
+  CHECK(m6.strandSplits.rounds >= 1);
+  for (const int tag : {7, 8, 23, 27}) {
+    CAPTURE(tag);
+    const CadPatchSummary* p = patchOf(m6, tag);
+    REQUIRE(p);
+    CHECK(p->qualityReached);
+    CHECK(p->quality.inverted == 0);
+  }
+  CHECK(m6.degraded.size() <= 1);  // surface 15, the thread's last turn, stays below
+}
+
 TEST_CASE("pipeline: where a parametrization folds at a CAD point, MMG's hmin holds around it") {
   // capot.brep's Bezier surfaces 7 and 14 have a corner where Su and Sv are
   // 0.07 degrees from opposite (|Su x Sv| = 0.0013 |Su| |Sv|), and 15 and 17
