@@ -79,26 +79,16 @@ bool PatchRemesher::collapseNeedle(Index f) {
   return false;
 }
 
-// The largest cosine (the smallest angle) of v's faces with v at (x, n).
-double PatchRemesher::worstCosineAround(Index v, const Vec3& x, const Vec3& n) const {
-  double worst = -1.0;
+PatchRemesher::Ring PatchRemesher::ringAround(Index v, const Vec3& x, const Vec3& n) const {
+  Ring ring;
   mesh_.forEachOutgoing(v, [&](Index h) {
     const Index b = mesh_.to(h), c = mesh_.from(TriMesh::prev(h));
-    worst = std::max(worst, metric_.minAngleCosine(x, n, mesh_.position(b), mesh_.normal(b),
-                                                   mesh_.position(c), mesh_.normal(c)));
+    const double cosine = metric_.minAngleCosine(x, n, mesh_.position(b), mesh_.normal(b),
+                                                 mesh_.position(c), mesh_.normal(c));
+    ring.worst = std::max(ring.worst, cosine);
+    if (cosine > cosHalfMinAngle_) ++ring.bad;
   });
-  return worst;
-}
-
-int PatchRemesher::badFacesAround(Index v, const Vec3& x, const Vec3& n) const {
-  int bad = 0;
-  mesh_.forEachOutgoing(v, [&](Index h) {
-    const Index b = mesh_.to(h), c = mesh_.from(TriMesh::prev(h));
-    if (metric_.minAngleCosine(x, n, mesh_.position(b), mesh_.normal(b), mesh_.position(c),
-                               mesh_.normal(c)) > cosHalfMinAngle_)
-      ++bad;
-  });
-  return bad;
+  return ring;
 }
 
 // The patch stage's last resort on a patch below the quality asked, which counts
@@ -129,9 +119,11 @@ void PatchRemesher::rescueCountingBad() {
 bool PatchRemesher::raiseSmallestAngle(Index v) {
   const TriMesh::Vertex start = mesh_.vertex(v);
   if (start.n.squaredNorm() == 0.0) return false;  // a conical point: no tangent plane
-  double worst = worstCosineAround(v, start.x, start.n);
+  const Ring first = ringAround(v, start.x, start.n);
+  double worst = first.worst;
   if (worst <= cosHalfMinAngle_) return false;
-  int bad = countFirst_ ? badFacesAround(v, start.x, start.n) : 0;
+  // The max-min walk compares the worst angles alone.
+  int bad = countFirst_ ? first.bad : 0;
   double shortest = INFINITY;
   mesh_.forEachOutgoing(v, [&](Index h) {
     shortest = std::min(shortest, (mesh_.position(mesh_.to(h)) - start.x).norm());
@@ -156,8 +148,9 @@ bool PatchRemesher::raiseSmallestAngle(Index v) {
       const SurfacePoint q = surface_.closestPoint(goal, &at.uv);
       if (q.trimmed || q.n.squaredNorm() == 0.0) continue;
       if (landsOnNeighbour(v, q.x)) continue;
-      const double w = worstCosineAround(v, q.x, q.n);
-      const int b = countFirst_ ? badFacesAround(v, q.x, q.n) : 0;
+      const Ring ring = ringAround(v, q.x, q.n);
+      const double w = ring.worst;
+      const int b = countFirst_ ? ring.bad : 0;
       if (b < bestBad || (b == bestBad && w < bestWorst)) {
         bestWorst = w;
         bestBad = b;

@@ -84,9 +84,13 @@ class PatchRemesher {
   std::pair<long, long> countBadFaces();
   bool raiseSmallestAngle(Index v);
   bool collapseNeedle(Index f);
-  double worstCosineAround(Index v, const Vec3& x, const Vec3& n) const;
-  // v's faces with v at (x, n) below theta_min / 2 (rescueCountingBad's objective).
-  int badFacesAround(Index v, const Vec3& x, const Vec3& n) const;
+  // v's faces with v at (x, n): the largest cosine (the smallest 6D angle), and
+  // how many are below theta_min / 2 (rescueCountingBad's first objective).
+  struct Ring {
+    double worst = -1.0;
+    int bad = 0;
+  };
+  Ring ringAround(Index v, const Vec3& x, const Vec3& n) const;
   void collectRescueVertices();  // rescue_: the free vertices of the bad triangles
   bool countFirst_ = false;      // raiseSmallestAngle: fewer bad faces first, then the worst
 
