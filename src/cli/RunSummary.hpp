@@ -26,6 +26,8 @@ struct RunSummary {
   // CAD runs: curve nodes taken off at narrow CAD corners, rounds kept and undone.
   long widenedNodes = 0;
   int widenRounds = 0, widenUndone = 0;
+  // CAD runs: stranded needles' curve edges halved, rounds that kept a group of
+  // patches and rounds that undid one (splitStrandedNeedles).
   long strandSplits = 0;
   int strandRounds = 0, strandUndone = 0;
   long slideNodes = 0, slidNodes = 0;  // curve nodes tried, moved (cad/CurveNodeSlide)
